@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.20)
+project(shaderjit VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(SHADERJIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+if(SHADERJIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(ShaderjitDependencies)
+
+include(GNUInstallDirs)
+add_subdirectory(lib)
+add_subdirectory(tools/shaderjit)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(unittests)
+endif()

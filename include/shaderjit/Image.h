@@ -1,0 +1,44 @@
+//===- shaderjit/Image.h - Image and G-buffer files -------------*- C++ -*-===//
+///
+/// \file
+/// Image and G-buffer I/O through OpenImageIO: RGB images out as PNG (8-bit,
+/// sRGB encoded) or OpenEXR (float); the G-buffer as one multi-channel EXR
+/// with the per-object matrices in its header (docs/gbuffer.md).
+///
+//===----------------------------------------------------------------------===//
+#ifndef SHADERJIT_IMAGE_H
+#define SHADERJIT_IMAGE_H
+
+#include "shaderjit/Diagnostic.h"
+#include "shaderjit/GBuffer.h"
+
+#include <string>
+#include <vector>
+
+namespace shaderjit {
+
+/// A linear RGB float image, row-major, three floats per pixel.
+struct Image {
+  int Width = 0;
+  int Height = 0;
+  std::vector<float> RGB;
+
+  Image() = default;
+  Image(int W, int H) : Width(W), Height(H), RGB(size_t(W) * H * 3, 0.0f) {}
+};
+
+/// Writes by extension: .png (8-bit sRGB), .exr (float), anything else OIIO
+/// knows as 8-bit.
+Status writeImage(const std::string &Path, const Image &Img);
+Result<Image> readImage(const std::string &Path);
+
+/// Writes the G-buffer as one EXR: channels depth, N.X, N.Y, N.Z (float),
+/// objectId (uint), and the per-object geometry in the header.
+Status writeGBuffer(const std::string &Path, const GBuffer &G);
+/// Reads a G-buffer written by writeGBuffer, or imports one from passes named
+/// as common renderers name them (docs/gbuffer.md).
+Result<GBuffer> readGBuffer(const std::string &Path);
+
+} // namespace shaderjit
+
+#endif // SHADERJIT_IMAGE_H

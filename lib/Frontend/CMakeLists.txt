@@ -1,0 +1,18 @@
+file(GLOB SHIPPED_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.c)
+set(DIALECT_HEADER ${PROJECT_SOURCE_DIR}/lib/Runtime/include/shaderjit.h)
+set(EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/ShippedShaders.inc)
+add_custom_command(OUTPUT ${EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${EMBEDDED} -DHEADER=${DIALECT_HEADER}
+          "-DSHADERS=${SHIPPED_SHADERS}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedSources.cmake
+  DEPENDS ${DIALECT_HEADER} ${SHIPPED_SHADERS}
+          ${PROJECT_SOURCE_DIR}/cmake/EmbedSources.cmake
+  COMMENT "Embedding the dialect header and shipped shaders")
+
+shaderjit_component(shaderjitFrontend
+  Frontend.cpp
+  DialectChecker.cpp
+  Canonicalize.cpp
+  ${EMBEDDED})
+target_include_directories(shaderjitFrontend PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(shaderjitFrontend PUBLIC shaderjitRender PRIVATE shaderjit_llvm)

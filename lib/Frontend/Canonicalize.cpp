@@ -1,0 +1,246 @@
+//===- Canonicalize.cpp - The scalar, inlined, SSA shade function ---------===//
+///
+/// \file
+/// Turns the module clang emitted into the canonical form the specializer
+/// analyses (DESIGN.md section 3; the layout is in ShadeABI.h):
+///
+/// 1. Under the x86-64 C ABI the shader receives Vec and Matrix by `byval`
+///    pointer. A wrapper `sj.shade` takes every standard input and control
+///    parameter as a scalar, builds those aggregates in allocas, passes a
+///    zeroed ImageStruct as `dib`, calls the shader and returns the colour
+///    SetPixelColor stored (black if it never ran).
+/// 2. Every function is marked always-inline (the dialect has no recursion),
+///    inlined into the wrapper and dropped, so the library specializes with
+///    the shader.
+/// 3. SROA, EarlyCSE, InstCombine, SimplifyCFG and LICM leave SSA values for
+///    every input and intermediate, with loop invariants outside loops; a
+///    single return and LCSSA form give the splitter one exit and loop
+///    results that live outside their loops.
+/// 4. A final check rejects anything the analyses do not model: calls other
+///    than pure intrinsics, and stores.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Frontend/Frontend.h"
+#include "Frontend/ShadeABI.h"
+
+#include "llvm/Analysis/CGSCCPassManager.h"
+#include "llvm/Bitcode/BitcodeReader.h"
+#include "llvm/Analysis/LoopAnalysisManager.h"
+#include "llvm/IR/IRBuilder.h"
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/Instructions.h"
+#include "llvm/IR/IntrinsicInst.h"
+#include "llvm/IR/Module.h"
+#include "llvm/IR/PassManager.h"
+#include "llvm/IR/Verifier.h"
+#include "llvm/Passes/PassBuilder.h"
+#include "llvm/Support/Error.h"
+#include "llvm/Support/MemoryBuffer.h"
+#include "llvm/Transforms/IPO/AlwaysInliner.h"
+#include "llvm/Transforms/IPO/GlobalDCE.h"
+#include "llvm/Transforms/InstCombine/InstCombine.h"
+#include "llvm/Transforms/Scalar/ADCE.h"
+#include "llvm/Transforms/Scalar/EarlyCSE.h"
+#include "llvm/Transforms/Scalar/LICM.h"
+#include "llvm/Transforms/Scalar/SROA.h"
+#include "llvm/Transforms/Scalar/SimplifyCFG.h"
+#include "llvm/Transforms/Utils/LCSSA.h"
+#include "llvm/Transforms/Utils/UnifyFunctionExitNodes.h"
+
+using namespace llvm;
+
+namespace shaderjit {
+
+namespace {
+
+Error internalError(const Twine &Msg) {
+  return createStringError(inconvertibleErrorCode(),
+                           "internal error: " + Msg.str());
+}
+
+/// Names for the scalar arguments, for readable IR.
+std::vector<std::string> argumentNames(const ShaderInterface &Iface) {
+  std::vector<std::string> Names = {"i", "j"};
+  for (const char *C : {"x", "y", "z"})
+    Names.push_back(std::string("eye_position.") + C);
+  for (const char *C : {"x", "y", "z"})
+    Names.push_back(std::string("surface_normal.") + C);
+  Names.push_back("depth");
+  for (const char *M : {"view_inverse", "model_inverse", "shade_inverse"})
+    for (int R = 0; R < 4; ++R)
+      for (int C = 0; C < 4; ++C)
+        Names.push_back(std::string(M) + ".m" + std::to_string(R) +
+                        std::to_string(C));
+  for (const ParamInfo &P : Iface.Params)
+    Names.push_back(P.Name);
+  return Names;
+}
+
+Expected<Function *> buildWrapper(Module &M, Function &Shader,
+                                  const ShaderInterface &Iface) {
+  LLVMContext &Ctx = M.getContext();
+  Type *F64 = Type::getDoubleTy(Ctx), *I32 = Type::getInt32Ty(Ctx);
+  unsigned NumParams = Iface.Params.size();
+  if (Shader.arg_size() != NumStandardParams + NumParams)
+    return internalError("unexpected lowering of the shader's signature");
+
+  SmallVector<Type *, 80> ArgTys = {I32, I32};
+  ArgTys.append(shadeabi::ArgFirstParam - 2, F64);
+  for (const ParamInfo &P : Iface.Params)
+    ArgTys.push_back(P.Type == ParamInfo::Kind::Int ? I32 : F64);
+  Type *RetTy = StructType::get(Ctx, {F64, F64, F64});
+  auto *Wrapper =
+      Function::Create(FunctionType::get(RetTy, ArgTys, false),
+                       GlobalValue::ExternalLinkage, shadeabi::ShadeFunction, M);
+  for (const char *A : {"target-cpu", "target-features", "tune-cpu"})
+    if (Shader.hasFnAttribute(A))
+      Wrapper->addFnAttr(Shader.getFnAttribute(A));
+  Wrapper->addFnAttr(Attribute::NoUnwind);
+  std::vector<std::string> Names = argumentNames(Iface);
+  for (unsigned K = 0; K < Wrapper->arg_size(); ++K) {
+    Wrapper->getArg(K)->setName(Names[K]);
+    if (shadeabi::isPixelArg(K))
+      Wrapper->addParamAttr(K, Attribute::get(Ctx, shadeabi::PixelAttr));
+  }
+
+  IRBuilder<> B(BasicBlock::Create(Ctx, "entry", Wrapper));
+  // Fills an alloca of N doubles from consecutive wrapper arguments.
+  auto Aggregate = [&](unsigned FirstArg, unsigned N, const Twine &Name) {
+    AllocaInst *A = B.CreateAlloca(ArrayType::get(F64, N), nullptr, Name);
+    for (unsigned K = 0; K < N; ++K)
+      B.CreateStore(Wrapper->getArg(FirstArg + K),
+                    B.CreateConstInBoundsGEP2_32(A->getAllocatedType(), A, 0, K));
+    return A;
+  };
+  AllocaInst *Eye = Aggregate(shadeabi::ArgEye, 3, "eye_position");
+  AllocaInst *Normal = Aggregate(shadeabi::ArgNormal, 3, "surface_normal");
+  AllocaInst *View = Aggregate(shadeabi::ArgViewInverse, 16, "view_inverse");
+  AllocaInst *Model = Aggregate(shadeabi::ArgModelInverse, 16, "model_inverse");
+  AllocaInst *Shade = Aggregate(shadeabi::ArgShadeInverse, 16, "shade_inverse");
+  AllocaInst *Image = B.CreateAlloca(ArrayType::get(F64, 3), nullptr, "dib");
+  for (unsigned K = 0; K < 3; ++K)
+    B.CreateStore(ConstantFP::get(F64, 0.0),
+                  B.CreateConstInBoundsGEP2_32(Image->getAllocatedType(),
+                                               Image, 0, K));
+
+  // The shader's arguments, by standard position.
+  Value *Standard[NumStandardParams] = {
+      Wrapper->getArg(shadeabi::ArgI), Wrapper->getArg(shadeabi::ArgJ),   Eye,
+      Normal,  Wrapper->getArg(shadeabi::ArgDepth), View, Model, Shade, Image};
+  SmallVector<Value *, 32> CallArgs;
+  for (unsigned K = 0; K < Shader.arg_size(); ++K) {
+    Argument *Formal = Shader.getArg(K);
+    Value *Actual = K < NumStandardParams
+                        ? Standard[K]
+                        : Wrapper->getArg(shadeabi::ArgFirstParam + K -
+                                          NumStandardParams);
+    if (Actual->getType() != Formal->getType())
+      return internalError("unexpected lowering of shader parameter " +
+                           Twine(K + 1));
+    CallArgs.push_back(Actual);
+  }
+  CallInst *Call = B.CreateCall(&Shader, CallArgs);
+  // The call keeps the ABI attributes (byval) of the callee's parameters.
+  Call->setAttributes(Shader.getAttributes());
+
+  Value *Colour = PoisonValue::get(RetTy);
+  for (unsigned K = 0; K < 3; ++K) {
+    Value *C = B.CreateLoad(
+        F64, B.CreateConstInBoundsGEP2_32(Image->getAllocatedType(), Image, 0, K));
+    Colour = B.CreateInsertValue(Colour, C, K);
+  }
+  B.CreateRet(Colour);
+  return Wrapper;
+}
+
+/// Rejects what the analyses do not model. After canonicalization a valid
+/// shader holds only arithmetic, comparisons, phis, selects, loads from
+/// constant tables and pure intrinsics.
+Error checkCanonical(Function &F) {
+  for (Instruction &I : instructions(F)) {
+    if (auto *CB = dyn_cast<CallBase>(&I)) {
+      Function *Callee = CB->getCalledFunction();
+      if (!Callee || !Callee->isIntrinsic() || !CB->doesNotAccessMemory())
+        return internalError(
+            "the canonical shader still calls '" +
+            (Callee ? Callee->getName() : StringRef("<indirect>")) + "'");
+    } else if (I.mayWriteToMemory()) {
+      return internalError("the canonical shader still writes memory");
+    }
+  }
+  return Error::success();
+}
+
+} // namespace
+
+Error canonicalizeShader(Module &M, const ShaderInterface &Iface) {
+  Function *Shader = M.getFunction(Iface.FunctionName);
+  if (!Shader || Shader->isDeclaration())
+    return internalError("shader function '" + Iface.FunctionName +
+                         "' missing from the module");
+  Expected<Function *> Wrapper = buildWrapper(M, *Shader, Iface);
+  if (!Wrapper)
+    return Wrapper.takeError();
+
+  for (Function &F : M) {
+    if (F.isDeclaration() || &F == *Wrapper)
+      continue;
+    F.removeFnAttr(Attribute::NoInline);
+    F.removeFnAttr(Attribute::OptimizeNone);
+    F.addFnAttr(Attribute::AlwaysInline);
+    F.setLinkage(GlobalValue::InternalLinkage);
+  }
+
+  PassBuilder PB;
+  LoopAnalysisManager LAM;
+  FunctionAnalysisManager FAM;
+  CGSCCAnalysisManager CGAM;
+  ModuleAnalysisManager MAM;
+  PB.registerModuleAnalyses(MAM);
+  PB.registerCGSCCAnalyses(CGAM);
+  PB.registerFunctionAnalyses(FAM);
+  PB.registerLoopAnalyses(LAM);
+  PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+
+  FunctionPassManager FPM;
+  FPM.addPass(SROAPass(SROAOptions::ModifyCFG));
+  FPM.addPass(EarlyCSEPass());
+  FPM.addPass(InstCombinePass());
+  FPM.addPass(SimplifyCFGPass());
+  FPM.addPass(createFunctionToLoopPassAdaptor(
+      LICMPass(LICMOptions()), /*UseMemorySSA=*/true));
+  FPM.addPass(SROAPass(SROAOptions::ModifyCFG));
+  FPM.addPass(InstCombinePass());
+  FPM.addPass(SimplifyCFGPass());
+  FPM.addPass(ADCEPass());
+  FPM.addPass(UnifyFunctionExitNodesPass());
+  FPM.addPass(LCSSAPass());
+
+  ModulePassManager MPM;
+  MPM.addPass(AlwaysInlinerPass(/*InsertLifetimeIntrinsics=*/false));
+  MPM.addPass(GlobalDCEPass());
+  MPM.addPass(createModuleToFunctionPassAdaptor(std::move(FPM)));
+  MPM.addPass(GlobalDCEPass());
+  MPM.run(M, MAM);
+
+  Function *F = M.getFunction(shadeabi::ShadeFunction);
+  if (!F)
+    return internalError("the shade function vanished");
+  if (verifyFunction(*F, &errs()))
+    return internalError("the canonical shader does not verify");
+  return checkCanonical(*F);
+}
+
+} // namespace shaderjit
+
+namespace shaderjit {
+
+Expected<std::unique_ptr<Module>> loadShaderModule(const Shader &S,
+                                                   LLVMContext &Ctx) {
+  auto Buf = MemoryBuffer::getMemBuffer(S.bitcode(), S.fileName(),
+                                        /*RequiresNullTerminator=*/false);
+  return parseBitcodeFile(Buf->getMemBufferRef(), Ctx);
+}
+
+} // namespace shaderjit

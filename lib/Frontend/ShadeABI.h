@@ -1,0 +1,51 @@
+//===- Frontend/ShadeABI.h - The canonical shade function -------*- C++ -*-===//
+///
+/// \file
+/// The argument layout of the canonical function `sj.shade` that the front
+/// end produces and the specializer and kernel builder consume:
+///
+///   {double, double, double} @sj.shade(
+///       i32 i, i32 j, double eye_position.{x,y,z},
+///       double surface_normal.{x,y,z}, double depth,
+///       double view_inverse.m00..m33, double model_inverse.m00..m33,
+///       double shade_inverse.m00..m33,
+///       <control parameters: double, or i32 for int>)
+///
+/// Arguments carry string attributes: "shaderjit.pixel" on the per-pixel
+/// inputs (i, j, surface_normal, depth), and, on a specialization's clone,
+/// "shaderjit.dependent" on the control parameters being specialized on.
+///
+//===----------------------------------------------------------------------===//
+#ifndef SHADERJIT_FRONTEND_SHADEABI_H
+#define SHADERJIT_FRONTEND_SHADEABI_H
+
+namespace shaderjit {
+namespace shadeabi {
+
+constexpr const char *ShadeFunction = "sj.shade";
+constexpr const char *PixelAttr = "shaderjit.pixel";
+constexpr const char *DependentAttr = "shaderjit.dependent";
+
+constexpr unsigned ArgI = 0;
+constexpr unsigned ArgJ = 1;
+constexpr unsigned ArgEye = 2;     ///< three doubles
+constexpr unsigned ArgNormal = 5;  ///< three doubles
+constexpr unsigned ArgDepth = 8;
+constexpr unsigned ArgViewInverse = 9;   ///< sixteen doubles, row-major
+constexpr unsigned ArgModelInverse = 25;
+constexpr unsigned ArgShadeInverse = 41;
+constexpr unsigned ArgFirstParam = 57;
+
+/// Uniform doubles in a kernel's uniform block before the control
+/// parameters: eye position and the three matrices, in argument order.
+constexpr unsigned NumGeometryUniforms = 51;
+
+inline bool isPixelArg(unsigned ArgNo) {
+  return ArgNo == ArgI || ArgNo == ArgJ ||
+         (ArgNo >= ArgNormal && ArgNo <= ArgDepth);
+}
+
+} // namespace shadeabi
+} // namespace shaderjit
+
+#endif // SHADERJIT_FRONTEND_SHADEABI_H

@@ -1,0 +1,112 @@
+//===- JIT/JIT.h - ORC JIT engine and kernel builder ------------*- C++ -*-===//
+///
+/// \file
+/// One ORC LLJIT per process compiles pixel kernels for the host CPU. JIT'd
+/// code links only against an allow-list of host symbols (the math the
+/// library needs and what code generation introduces), never the rest of
+/// the process.
+///
+//===----------------------------------------------------------------------===//
+#ifndef SHADERJIT_JIT_JIT_H
+#define SHADERJIT_JIT_JIT_H
+
+#include "JIT/Kernel.h"
+
+#include "llvm/ADT/StringRef.h"
+#include "llvm/Support/Error.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace llvm {
+class Function;
+class LLVMContext;
+class Module;
+class TargetMachine;
+} // namespace llvm
+
+namespace shaderjit {
+
+/// How floating point is compiled.
+enum class MathMode {
+  Exact, ///< IEEE as written: no contraction, scalar libm; bit-exact.
+  Fast,  ///< libmvec vector math and FMA contraction; not bit-exact.
+};
+
+struct KernelOptions {
+  MathMode Mode = MathMode::Exact;
+  /// Write doubles instead of floats (the verifier compares unrounded
+  /// colours).
+  bool DoubleOutput = false;
+};
+
+/// Wraps Body, a function with the shade signature (ShadeABI.h) followed,
+/// for loaders and readers, by (ptr %Planes, i64 %Index), into a kernel
+/// `void Name(ptr %Args, i64 %Begin, i64 %End)` looping over a pixel span.
+llvm::Function *buildKernel(llvm::Module &M, llvm::Function &Body,
+                            llvm::StringRef Name, KernelKind Kind,
+                            unsigned NumPlanes, const KernelOptions &Opts);
+
+/// Seconds spent compiling one module.
+struct CompileTimings {
+  double Optimize = 0;
+  double Link = 0; ///< Code generation and linking.
+};
+
+/// Machine code owned by the JIT; released on destruction.
+class CompiledModule {
+public:
+  ~CompiledModule();
+  CompiledModule(const CompiledModule &) = delete;
+  CompiledModule &operator=(const CompiledModule &) = delete;
+
+  /// Addresses of the requested symbols, in request order.
+  const std::vector<void *> &symbols() const { return Symbols; }
+  const CompileTimings &timings() const { return Timings; }
+
+  struct Impl;
+  explicit CompiledModule(std::unique_ptr<Impl> I);
+
+private:
+  friend class JITEngine;
+  std::unique_ptr<Impl> P;
+  std::vector<void *> Symbols;
+  CompileTimings Timings;
+};
+
+class JITEngine {
+public:
+  /// The process's engine, created on first use.
+  static llvm::Expected<JITEngine &> get();
+
+  /// Optimizes M (O3, host CPU; vector math in fast mode), compiles it and
+  /// returns the addresses of Names. Thread-safe.
+  llvm::Expected<std::unique_ptr<CompiledModule>>
+  compile(std::unique_ptr<llvm::Module> M,
+          std::unique_ptr<llvm::LLVMContext> Ctx,
+          const std::vector<std::string> &Names, MathMode Mode);
+
+  /// Runs the O3 pipeline the JIT uses, without compiling (for --emit-llvm).
+  void optimize(llvm::Module &M, MathMode Mode);
+
+  /// Prepares M for this JIT's target (triple, data layout, CPU).
+  void configureModule(llvm::Module &M);
+
+  /// The host symbols JIT'd code may call.
+  static std::vector<std::string> allowedSymbols();
+
+  /// The host CPU name and features: part of every cache key.
+  const std::string &targetDescription() const;
+
+  struct Impl;
+  explicit JITEngine(std::unique_ptr<Impl> I);
+  ~JITEngine();
+
+private:
+  std::unique_ptr<Impl> P;
+};
+
+} // namespace shaderjit
+
+#endif // SHADERJIT_JIT_JIT_H

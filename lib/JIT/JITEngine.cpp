@@ -1,0 +1,275 @@
+//===- JITEngine.cpp - One ORC LLJIT per process with a symbol allow-list -===//
+///
+/// \file
+/// 1. The engine is an ORC LLJIT for the host CPU at -O3 codegen, created
+///    once per process. Its "process symbols" JITDylib is replaced by one
+///    holding only allowedSymbols(): JIT'd code that names `system` or
+///    `getenv` fails to link instead of reaching the host (ORC in LLVM 19
+///    links every process symbol by default).
+/// 2. Each compile optimizes its module with the O3 pipeline (loop and SLP
+///    vectorization on; in fast mode with libmvec registered as the vector
+///    library before the function analyses, and contraction allowed), then
+///    adds it under its own ResourceTracker so that dropping a kernel frees
+///    its code. Symbol names get a per-module suffix so modules never clash.
+///
+//===----------------------------------------------------------------------===//
+
+#include "JIT/JIT.h"
+
+#include "llvm/Analysis/TargetLibraryInfo.h"
+#include "llvm/ExecutionEngine/Orc/ExecutionUtils.h"
+#include "llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h"
+#include "llvm/ExecutionEngine/Orc/LLJIT.h"
+#include "llvm/ExecutionEngine/Orc/ThreadSafeModule.h"
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/Module.h"
+#include "llvm/IR/Operator.h"
+#include "llvm/Passes/PassBuilder.h"
+#include "llvm/Support/TargetSelect.h"
+#include "llvm/Target/TargetMachine.h"
+#include "llvm/TargetParser/Host.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <math.h>
+#include <mutex>
+
+using namespace llvm;
+
+namespace shaderjit {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point T0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+      .count();
+}
+
+using D1 = double (*)(double);
+using D2 = double (*)(double, double);
+
+/// The host functions JIT'd code may call: the C library's math (what the
+/// dialect's library lowers to, plus what LLVM's optimizer and code
+/// generator introduce for it) and the memory intrinsics' expansions.
+std::vector<std::pair<const char *, void *>> allowList() {
+  return {
+      {"sqrt", (void *)(D1)::sqrt},     {"pow", (void *)(D2)::pow},
+      {"exp", (void *)(D1)::exp},       {"exp2", (void *)(D1)::exp2},
+      {"exp10", (void *)(D1)::exp10},   {"expm1", (void *)(D1)::expm1},
+      {"log", (void *)(D1)::log},       {"log2", (void *)(D1)::log2},
+      {"log10", (void *)(D1)::log10},   {"log1p", (void *)(D1)::log1p},
+      {"sin", (void *)(D1)::sin},       {"cos", (void *)(D1)::cos},
+      {"tan", (void *)(D1)::tan},       {"asin", (void *)(D1)::asin},
+      {"acos", (void *)(D1)::acos},     {"atan", (void *)(D1)::atan},
+      {"atan2", (void *)(D2)::atan2},   {"sinh", (void *)(D1)::sinh},
+      {"cosh", (void *)(D1)::cosh},     {"tanh", (void *)(D1)::tanh},
+      {"floor", (void *)(D1)::floor},   {"ceil", (void *)(D1)::ceil},
+      {"trunc", (void *)(D1)::trunc},   {"round", (void *)(D1)::round},
+      {"rint", (void *)(D1)::rint},     {"nearbyint", (void *)(D1)::nearbyint},
+      {"fabs", (void *)(D1)::fabs},     {"fmod", (void *)(D2)::fmod},
+      {"fmin", (void *)(D2)::fmin},     {"fmax", (void *)(D2)::fmax},
+      {"hypot", (void *)(D2)::hypot},   {"cbrt", (void *)(D1)::cbrt},
+      {"ldexp", (void *)(double (*)(double, int))::ldexp},
+      {"sincos", (void *)(void (*)(double, double *, double *))::sincos},
+      {"memset", (void *)::memset},     {"memcpy", (void *)::memcpy},
+      {"memmove", (void *)::memmove},
+  };
+}
+
+std::atomic<uint64_t> ModuleCounter{0};
+
+} // namespace
+
+struct JITEngine::Impl {
+  std::unique_ptr<orc::LLJIT> J;
+  orc::JITTargetMachineBuilder JTMB{Triple()};
+  std::string Target;
+};
+
+struct CompiledModule::Impl {
+  orc::ResourceTrackerSP Tracker;
+};
+
+CompiledModule::CompiledModule(std::unique_ptr<Impl> I) : P(std::move(I)) {}
+
+CompiledModule::~CompiledModule() {
+  if (P && P->Tracker)
+    consumeError(P->Tracker->remove());
+}
+
+JITEngine::JITEngine(std::unique_ptr<Impl> I) : P(std::move(I)) {}
+JITEngine::~JITEngine() = default;
+
+std::vector<std::string> JITEngine::allowedSymbols() {
+  std::vector<std::string> Names;
+  for (auto &[Name, Addr] : allowList())
+    Names.push_back(Name);
+  return Names;
+}
+
+const std::string &JITEngine::targetDescription() const { return P->Target; }
+
+Expected<JITEngine &> JITEngine::get() {
+  static std::once_flag Once;
+  static std::unique_ptr<JITEngine> Engine;
+  static std::string Failure;
+  std::call_once(Once, [] {
+    InitializeNativeTarget();
+    InitializeNativeTargetAsmPrinter();
+    auto JTMB = orc::JITTargetMachineBuilder::detectHost();
+    if (!JTMB) {
+      Failure = toString(JTMB.takeError());
+      return;
+    }
+    JTMB->setCodeGenOptLevel(CodeGenOptLevel::Aggressive);
+    // Only explicit fusion: exact mode must not contract a*b+c.
+    JTMB->getOptions().AllowFPOpFusion = FPOpFusion::Strict;
+    auto I = std::make_unique<Impl>();
+    I->JTMB = *JTMB;
+    I->Target = JTMB->getCPU() + " " + JTMB->getFeatures().getString();
+
+    auto J =
+        orc::LLJITBuilder()
+            .setJITTargetMachineBuilder(*JTMB)
+            .setPlatformSetUp(orc::setUpInactivePlatform)
+            .setProcessSymbolsJITDylibSetup(
+                [](orc::LLJIT &J) -> Expected<orc::JITDylibSP> {
+                  auto &JD = J.getExecutionSession().createBareJITDylib(
+                      "<shaderjit allowed host symbols>");
+                  orc::SymbolMap Symbols;
+                  for (auto &[Name, Addr] : allowList())
+                    Symbols[J.mangleAndIntern(Name)] = {
+                        orc::ExecutorAddr::fromPtr(Addr),
+                        JITSymbolFlags::Exported | JITSymbolFlags::Callable};
+                  if (Error E = JD.define(orc::absoluteSymbols(Symbols)))
+                    return std::move(E);
+                  // Fast mode's vector math: glibc's _ZGV* variants only.
+                  char Prefix = J.getDataLayout().getGlobalPrefix();
+                  auto MVec = orc::DynamicLibrarySearchGenerator::Load(
+                      "libmvec.so.1", Prefix,
+                      [](const orc::SymbolStringPtr &Name) {
+                        return (*Name).starts_with("_ZGV");
+                      });
+                  if (MVec)
+                    JD.addGenerator(std::move(*MVec));
+                  else
+                    consumeError(MVec.takeError());
+                  return &JD;
+                })
+            .create();
+    if (!J) {
+      Failure = toString(J.takeError());
+      return;
+    }
+    I->J = std::move(*J);
+    // Link failures reach the caller through lookup(); nothing is printed.
+    I->J->getExecutionSession().setErrorReporter(
+        [](Error E) { consumeError(std::move(E)); });
+    Engine = std::make_unique<JITEngine>(std::move(I));
+  });
+  if (!Engine)
+    return createStringError(inconvertibleErrorCode(),
+                             "cannot start the JIT: " + Failure);
+  return *Engine;
+}
+
+void JITEngine::configureModule(Module &M) {
+  M.setDataLayout(P->J->getDataLayout());
+  M.setTargetTriple(P->J->getTargetTriple().str());
+  for (Function &F : M) {
+    if (F.isDeclaration())
+      continue;
+    F.addFnAttr("target-cpu", P->JTMB.getCPU());
+    F.addFnAttr("target-features", P->JTMB.getFeatures().getString());
+  }
+}
+
+void JITEngine::optimize(Module &M, MathMode Mode) {
+  configureModule(M);
+  auto TM = P->JTMB.createTargetMachine();
+  if (!TM) {
+    consumeError(TM.takeError());
+    return;
+  }
+  if (Mode == MathMode::Fast) {
+    // Let the backend fuse multiplies and adds.
+    for (Function &F : M)
+      for (Instruction &I : instructions(F))
+        if (isa<FPMathOperator>(I))
+          I.setHasAllowContract(true);
+  }
+  PipelineTuningOptions PTO;
+  PTO.LoopVectorization = true;
+  PTO.SLPVectorization = true;
+  PassBuilder PB(TM->get(), PTO);
+  LoopAnalysisManager LAM;
+  FunctionAnalysisManager FAM;
+  CGSCCAnalysisManager CGAM;
+  ModuleAnalysisManager MAM;
+  Triple TT(M.getTargetTriple());
+  TargetLibraryInfoImpl TLII(TT);
+  if (Mode == MathMode::Fast)
+    TLII.addVectorizableFunctionsFromVecLib(TargetLibraryInfoImpl::LIBMVEC_X86,
+                                            TT);
+  // Registered before the defaults so that it is the one used.
+  FAM.registerPass([&] { return TargetLibraryAnalysis(TLII); });
+  PB.registerModuleAnalyses(MAM);
+  PB.registerCGSCCAnalyses(CGAM);
+  PB.registerFunctionAnalyses(FAM);
+  PB.registerLoopAnalyses(LAM);
+  PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+  ModulePassManager MPM = PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3);
+  MPM.run(M, MAM);
+}
+
+Expected<std::unique_ptr<CompiledModule>>
+JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
+                   const std::vector<std::string> &Names, MathMode Mode) {
+  std::string Suffix = ".m" + std::to_string(ModuleCounter++);
+  for (const std::string &N : Names) {
+    Function *F = M->getFunction(N);
+    if (!F)
+      return createStringError(inconvertibleErrorCode(),
+                               "internal error: no function '" + N + "'");
+    F->setName(N + Suffix);
+  }
+  auto T0 = std::chrono::steady_clock::now();
+  optimize(*M, Mode);
+  // Name the offending symbol up front; linking would fail on it anyway.
+  std::vector<std::string> Allowed = allowedSymbols();
+  for (Function &F : *M)
+    if (F.isDeclaration() && !F.isIntrinsic() && !F.use_empty() &&
+        !F.getName().starts_with("_ZGV") &&
+        std::find(Allowed.begin(), Allowed.end(), F.getName().str()) ==
+            Allowed.end())
+      return createStringError(inconvertibleErrorCode(),
+                               "JIT'd code calls '" + F.getName().str() +
+                                   "', which is not an allowed host symbol");
+  CompileTimings Timings;
+  Timings.Optimize = secondsSince(T0);
+
+  auto T1 = std::chrono::steady_clock::now();
+  auto I = std::make_unique<CompiledModule::Impl>();
+  I->Tracker = P->J->getMainJITDylib().createResourceTracker();
+  if (Error E = P->J->addIRModule(
+          I->Tracker, orc::ThreadSafeModule(std::move(M), std::move(Ctx))))
+    return std::move(E);
+  std::vector<void *> Addrs;
+  for (const std::string &N : Names) {
+    auto Addr = P->J->lookup(P->J->getMainJITDylib(), N + Suffix);
+    if (!Addr) {
+      consumeError(I->Tracker->remove());
+      return Addr.takeError();
+    }
+    Addrs.push_back(Addr->toPtr<void *>());
+  }
+  Timings.Link = secondsSince(T1);
+  auto CM = std::make_unique<CompiledModule>(std::move(I));
+  CM->Symbols = std::move(Addrs);
+  CM->Timings = Timings;
+  return std::move(CM);
+}
+
+} // namespace shaderjit

@@ -1,0 +1,181 @@
+//===- KernelBuilder.cpp - Wrap a shade body into a pixel loop ------------===//
+///
+/// \file
+/// Builds `void Name(ptr %Args, i64 %Begin, i64 %End)` around a per-pixel
+/// body (the original shader, a loader or a reader):
+///
+/// 1. The entry loads the KernelArgs fields and calls `Name.loop`, whose
+///    pointer parameters are all `noalias`: once inlined, the vectorizer
+///    knows inputs, cache planes and outputs do not overlap and needs no
+///    run-time alias checks.
+/// 2. `Name.loop` reads the uniforms (eye, matrices, control parameters)
+///    once, before the loop, and passes them to the body as scalars.
+/// 3. Each iteration loads the pixel's inputs from the structure-of-arrays
+///    span, calls the body (always inlined) and stores the colour. The body
+///    receives the cache planes through a local array of the plane
+///    pointers, which SROA turns back into the noalias arguments.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Frontend/ShadeABI.h"
+#include "JIT/JIT.h"
+
+#include "llvm/IR/IRBuilder.h"
+#include "llvm/IR/Module.h"
+
+using namespace llvm;
+
+namespace shaderjit {
+
+namespace {
+// KernelArgs field indices.
+enum : unsigned {
+  FieldI,
+  FieldJ,
+  FieldDepth,
+  FieldNormalX,
+  FieldNormalY,
+  FieldNormalZ,
+  FieldUniforms,
+  FieldPlanes,
+  FieldR,
+  FieldG,
+  FieldB,
+  NumFields
+};
+} // namespace
+
+Function *buildKernel(Module &M, Function &Body, StringRef Name,
+                      KernelKind Kind, unsigned NumPlanes,
+                      const KernelOptions &Opts) {
+  LLVMContext &Ctx = M.getContext();
+  Type *Ptr = PointerType::getUnqual(Ctx);
+  Type *I64 = Type::getInt64Ty(Ctx), *I32 = Type::getInt32Ty(Ctx);
+  Type *F32 = Type::getFloatTy(Ctx), *F64 = Type::getDoubleTy(Ctx);
+  Type *OutTy = Opts.DoubleOutput ? F64 : F32;
+  bool HasPlanes = Kind != KernelKind::Original;
+  unsigned NumShadeArgs = Body.arg_size() - (HasPlanes ? 2 : 0);
+  unsigned NumParams = NumShadeArgs - shadeabi::ArgFirstParam;
+
+  Body.setLinkage(GlobalValue::InternalLinkage);
+  Body.addFnAttr(Attribute::AlwaysInline);
+
+  // The loop: (I, J, Depth, Nx, Ny, Nz, Uniforms, Plane*, R, G, B, Begin, End).
+  SmallVector<Type *, 32> LoopTys(7 + NumPlanes + 3, Ptr);
+  LoopTys.push_back(I64);
+  LoopTys.push_back(I64);
+  auto *Loop = Function::Create(
+      FunctionType::get(Type::getVoidTy(Ctx), LoopTys, false),
+      GlobalValue::InternalLinkage, Name + ".loop", M);
+  Loop->addFnAttr(Attribute::AlwaysInline);
+  Loop->addFnAttr(Attribute::NoUnwind);
+  for (const char *A : {"target-cpu", "target-features", "tune-cpu"})
+    if (Body.hasFnAttribute(A))
+      Loop->addFnAttr(Body.getFnAttribute(A));
+  for (unsigned K = 0; K < LoopTys.size() - 2; ++K)
+    Loop->addParamAttr(K, Attribute::NoAlias);
+  Argument *In[6];
+  for (unsigned K = 0; K < 6; ++K)
+    In[K] = Loop->getArg(K);
+  Argument *Uniforms = Loop->getArg(6);
+  Argument *Out[3] = {Loop->getArg(7 + NumPlanes), Loop->getArg(8 + NumPlanes),
+                      Loop->getArg(9 + NumPlanes)};
+  Argument *Begin = Loop->getArg(10 + NumPlanes);
+  Argument *End = Loop->getArg(11 + NumPlanes);
+
+  BasicBlock *Entry = BasicBlock::Create(Ctx, "entry", Loop);
+  BasicBlock *Header = BasicBlock::Create(Ctx, "pixel", Loop);
+  BasicBlock *Exit = BasicBlock::Create(Ctx, "exit", Loop);
+  IRBuilder<> B(Entry);
+
+  // Uniform inputs, once per call.
+  SmallVector<Value *, 80> Args(NumShadeArgs, nullptr);
+  auto Uniform = [&](unsigned K) {
+    return B.CreateLoad(F64, B.CreateConstInBoundsGEP1_64(F64, Uniforms, K));
+  };
+  for (unsigned K = 0; K < 3; ++K)
+    Args[shadeabi::ArgEye + K] = Uniform(K);
+  for (unsigned K = 0; K < 48; ++K)
+    Args[shadeabi::ArgViewInverse + K] = Uniform(3 + K);
+  for (unsigned K = 0; K < NumParams; ++K) {
+    Value *V = Uniform(shadeabi::NumGeometryUniforms + K);
+    Type *ParamTy = Body.getArg(shadeabi::ArgFirstParam + K)->getType();
+    if (ParamTy->isIntegerTy())
+      V = B.CreateFPToSI(V, ParamTy);
+    Args[shadeabi::ArgFirstParam + K] = V;
+  }
+  Value *Planes = nullptr;
+  if (HasPlanes) {
+    auto *ArrTy = ArrayType::get(Ptr, std::max(NumPlanes, 1u));
+    Planes = B.CreateAlloca(ArrTy, nullptr, "planes");
+    for (unsigned K = 0; K < NumPlanes; ++K)
+      B.CreateStore(Loop->getArg(7 + K),
+                    B.CreateConstInBoundsGEP2_32(ArrTy, Planes, 0, K));
+  }
+  B.CreateCondBr(B.CreateICmpSLT(Begin, End), Header, Exit);
+
+  // One pixel.
+  B.SetInsertPoint(Header);
+  PHINode *Idx = B.CreatePHI(I64, 2, "idx");
+  Idx->addIncoming(Begin, Entry);
+  auto Load = [&](Type *Ty, Value *Base) {
+    return B.CreateLoad(Ty, B.CreateInBoundsGEP(Ty, Base, Idx));
+  };
+  Args[shadeabi::ArgI] = Load(I32, In[0]);
+  Args[shadeabi::ArgJ] = Load(I32, In[1]);
+  Args[shadeabi::ArgDepth] = B.CreateFPExt(Load(F32, In[2]), F64);
+  for (unsigned K = 0; K < 3; ++K)
+    Args[shadeabi::ArgNormal + K] = B.CreateFPExt(Load(F32, In[3 + K]), F64);
+  if (HasPlanes) {
+    Args.push_back(Planes);
+    Args.push_back(Idx);
+  }
+  Value *Colour = B.CreateCall(&Body, Args);
+  if (Kind != KernelKind::Loader) {
+    for (unsigned K = 0; K < 3; ++K) {
+      Value *C = B.CreateExtractValue(Colour, K);
+      if (!Opts.DoubleOutput)
+        C = B.CreateFPTrunc(C, F32);
+      B.CreateStore(C, B.CreateInBoundsGEP(OutTy, Out[K], Idx));
+    }
+  }
+  Value *Next = B.CreateAdd(Idx, ConstantInt::get(I64, 1), "idx.next",
+                            /*HasNUW=*/true, /*HasNSW=*/true);
+  Idx->addIncoming(Next, Header);
+  B.CreateCondBr(B.CreateICmpSLT(Next, End), Header, Exit);
+  B.SetInsertPoint(Exit);
+  B.CreateRetVoid();
+
+  // The entry point: unpack KernelArgs.
+  auto *Kernel = Function::Create(
+      FunctionType::get(Type::getVoidTy(Ctx), {Ptr, I64, I64}, false),
+      GlobalValue::ExternalLinkage, Name, M);
+  Kernel->addFnAttr(Attribute::NoUnwind);
+  for (const char *A : {"target-cpu", "target-features", "tune-cpu"})
+    if (Body.hasFnAttribute(A))
+      Kernel->addFnAttr(Body.getFnAttribute(A));
+  B.SetInsertPoint(BasicBlock::Create(Ctx, "entry", Kernel));
+  auto *ArgsTy = ArrayType::get(Ptr, NumFields);
+  Argument *KArgs = Kernel->getArg(0);
+  auto Field = [&](unsigned F) {
+    return B.CreateLoad(Ptr, B.CreateConstInBoundsGEP2_32(ArgsTy, KArgs, 0, F));
+  };
+  SmallVector<Value *, 32> LoopArgs;
+  for (unsigned F = FieldI; F <= FieldUniforms; ++F)
+    LoopArgs.push_back(Field(F));
+  if (NumPlanes) {
+    Value *PlaneArray = Field(FieldPlanes);
+    for (unsigned K = 0; K < NumPlanes; ++K)
+      LoopArgs.push_back(
+          B.CreateLoad(Ptr, B.CreateConstInBoundsGEP1_64(Ptr, PlaneArray, K)));
+  }
+  for (unsigned F = FieldR; F <= FieldB; ++F)
+    LoopArgs.push_back(Field(F));
+  LoopArgs.push_back(Kernel->getArg(1));
+  LoopArgs.push_back(Kernel->getArg(2));
+  B.CreateCall(Loop, LoopArgs);
+  B.CreateRetVoid();
+  return Kernel;
+}
+
+} // namespace shaderjit

@@ -1,0 +1,11 @@
+shaderjit_component(shaderjitRender
+  Diagnostic.cpp
+  GBuffer.cpp
+  Scene.cpp
+  DefaultScene.cpp
+  Obj.cpp
+  GeometricRenderer.cpp
+  ImageIO.cpp)
+target_link_libraries(shaderjitRender
+  PUBLIC embree TBB::tbb
+  PRIVATE shaderjit_oiio nlohmann_json::nlohmann_json)

@@ -1,0 +1,94 @@
+//===- Kernels.cpp - Compile and run the unspecialized shader -------------===//
+///
+/// \file
+/// compileOriginal: a private copy of the canonical module, `sj.shade`
+/// wrapped by buildKernel into a pixel loop, compiled by the process's JIT.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Frontend/Frontend.h"
+#include "Frontend/ShadeABI.h"
+#include "JIT/JIT.h"
+#include "Runtime/Parallel.h"
+#include "shaderjit/Engine.h"
+
+#include "llvm/IR/LLVMContext.h"
+#include "llvm/IR/Module.h"
+
+using namespace llvm;
+
+namespace shaderjit {
+
+namespace {
+
+class JITOriginalKernel : public OriginalKernel {
+public:
+  JITOriginalKernel(std::unique_ptr<CompiledModule> Code, bool Double,
+                    SpecializeTimings T)
+      : Code(std::move(Code)), Double(Double), Timings(T) {}
+
+  void run(const PixelSpan &Span, const std::vector<double> &Uniforms,
+           ColourPlanes &Out) const override {
+    Out.resize(Span.size(), Double);
+    KernelArgs A;
+    A.I = Span.I.data();
+    A.J = Span.J.data();
+    A.Depth = Span.Depth.data();
+    A.NormalX = Span.NormalX.data();
+    A.NormalY = Span.NormalY.data();
+    A.NormalZ = Span.NormalZ.data();
+    A.Uniforms = Uniforms.data();
+    if (Double) {
+      A.R = Out.R.data();
+      A.G = Out.G.data();
+      A.B = Out.B.data();
+    } else {
+      A.R = Out.Rf.data();
+      A.G = Out.Gf.data();
+      A.B = Out.Bf.data();
+    }
+    runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
+                Span.size());
+  }
+
+  const SpecializeTimings &timings() const override { return Timings; }
+
+private:
+  std::unique_ptr<CompiledModule> Code;
+  bool Double;
+  SpecializeTimings Timings;
+};
+
+} // namespace
+
+Result<std::shared_ptr<const OriginalKernel>>
+compileOriginal(const Shader &S, const KernelConfig &Config) {
+  auto Fail = [&](Error E) {
+    return Result<std::shared_ptr<const OriginalKernel>>(
+        Diagnostic::error(S.fileName(), toString(std::move(E))));
+  };
+  Expected<JITEngine &> Engine = JITEngine::get();
+  if (!Engine)
+    return Fail(Engine.takeError());
+  auto Ctx = std::make_unique<LLVMContext>();
+  Expected<std::unique_ptr<Module>> M = loadShaderModule(S, *Ctx);
+  if (!M)
+    return Fail(M.takeError());
+  Function *Shade = (*M)->getFunction(shadeabi::ShadeFunction);
+  KernelOptions Opts;
+  Opts.Mode = Config.Fast ? MathMode::Fast : MathMode::Exact;
+  Opts.DoubleOutput = Config.DoubleOutput;
+  buildKernel(**M, *Shade, "sj.original", KernelKind::Original, 0, Opts);
+  auto Code =
+      Engine->compile(std::move(*M), std::move(Ctx), {"sj.original"}, Opts.Mode);
+  if (!Code)
+    return Fail(Code.takeError());
+  SpecializeTimings T;
+  T.Optimize = (*Code)->timings().Optimize;
+  T.Link = (*Code)->timings().Link;
+  return std::shared_ptr<const OriginalKernel>(
+      std::make_shared<JITOriginalKernel>(std::move(*Code),
+                                          Config.DoubleOutput, T));
+}
+
+} // namespace shaderjit

@@ -1,0 +1,3 @@
+shaderjit_component(shaderjitSession
+  SceneShading.cpp)
+target_link_libraries(shaderjitSession PUBLIC shaderjitRuntime shaderjitRender)

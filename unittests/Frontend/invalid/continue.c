@@ -1,0 +1,11 @@
+void Shade(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+           Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+           PImageStruct dib, double k)
+{
+  int n = 0;
+  while (n < 3) {
+    n = n + 1;
+    continue;
+  }
+  SetPixelColor(j, i, vec(k, k, k), dib);
+}

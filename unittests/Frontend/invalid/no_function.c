@@ -1,0 +1,1 @@
+const double unused = 1.0;

@@ -1,0 +1,8 @@
+void Shade(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+           Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+           PImageStruct dib, double k)
+{
+  Vec c = vec(k, k, k);
+  c = c + 1.0;
+  SetPixelColor(j, i, c, dib);
+}

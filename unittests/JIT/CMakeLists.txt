@@ -1,0 +1,4 @@
+shaderjit_unittest(JITTests
+  AllowListTest.cpp
+  PhongReferenceTest.cpp)
+target_link_libraries(JITTests PRIVATE shaderjitRuntime shaderjit_llvm)

@@ -1,0 +1,3 @@
+shaderjit_unittest(ToolTests
+  ToolTest.cpp)
+add_dependencies(ToolTests shaderjit-tool)
