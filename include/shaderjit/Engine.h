@@ -65,6 +65,74 @@ public:
 Result<std::shared_ptr<const OriginalKernel>>
 compileOriginal(const Shader &S, const KernelConfig &Config = {});
 
+/// One cache slot: a structure-of-arrays plane of ElemBytes per pixel.
+struct CacheSlotInfo {
+  unsigned ElemBytes = 0;
+  std::string Type;                 ///< "double", "i32", "bool", ...
+  std::vector<std::string> Values;  ///< the cached values sharing the slot
+  /// Per value: the IR instruction, and its shader source line and column
+  /// (0 when unknown; library code is attributed to its call in the shader).
+  std::vector<std::string> Instructions;
+  std::vector<std::pair<unsigned, unsigned>> Locations;
+};
+
+/// What a specialization caches, and how it was built.
+struct SpecializationInfo {
+  std::vector<std::string> Params;  ///< the parameter set P
+  std::vector<CacheSlotInfo> Slots;
+  unsigned BytesPerPixel = 0;
+  /// True when splitting failed and the reader is the unspecialized shader
+  /// (always correct, never faster); Reason says why.
+  bool Unspecialized = false;
+  std::string Reason;
+  SpecializeTimings Timings;
+  /// Shader source positions (line, column) of computations that depend on
+  /// the parameter set: what the paper's Figure 1 underlines.
+  std::vector<std::pair<unsigned, unsigned>> DependentMarks;
+  /// The loader's and reader's IR before optimization (when requested).
+  std::string LoaderIR, ReaderIR;
+  /// Every instruction of the shade function with its class (when
+  /// requested).
+  std::string Classification;
+};
+
+/// Per-pixel cache storage: one plane per slot.
+struct CacheBuffer {
+  size_t Pixels = 0;
+  std::vector<std::vector<uint8_t>> Planes;
+  std::vector<void *> Pointers;
+};
+
+/// A cache loader and cache reader for one parameter set.
+class Specialization {
+public:
+  virtual ~Specialization() = default;
+  virtual const SpecializationInfo &info() const = 0;
+  /// Allocates the cache for a span of N pixels.
+  CacheBuffer allocateCache(size_t N) const;
+  /// Fills Cache for Span with the values independent of the parameter set.
+  virtual void runLoader(const PixelSpan &Span,
+                         const std::vector<double> &Uniforms,
+                         CacheBuffer &Cache) const = 0;
+  /// Shades Span from Cache; only the parameter set's values may differ from
+  /// the loader's run.
+  virtual void runReader(const PixelSpan &Span,
+                         const std::vector<double> &Uniforms,
+                         const CacheBuffer &Cache, ColourPlanes &Out) const = 0;
+};
+
+struct SpecializeOptions {
+  KernelConfig Kernel;
+  /// Keep the loader's and reader's IR in the info (for --emit-llvm).
+  bool KeepIR = false;
+};
+
+/// Specializes S on the parameter set Params (any non-empty subset of its
+/// control parameters) and compiles loader and reader.
+Result<std::shared_ptr<const Specialization>>
+specialize(const Shader &S, const std::vector<std::string> &Params,
+           const SpecializeOptions &Options = {});
+
 /// Scatters a span's colours into an RGB image (three floats per pixel).
 void scatterColours(const PixelSpan &Span, const ColourPlanes &C, int Width,
                     std::vector<float> &RGB);

@@ -1,1 +1,5 @@
-add_library(shaderjitAnalysis INTERFACE)
+shaderjit_component(shaderjitAnalysis
+  ControlRegions.cpp
+  DependenceAnalysis.cpp
+  CachingAnalysis.cpp)
+target_link_libraries(shaderjitAnalysis PRIVATE shaderjit_llvm)

@@ -454,6 +454,71 @@ struct SceneDeleter {
   void operator()(RTCScene S) const { rtcReleaseScene(S); }
 };
 
+/// The normal at the closest hit: unit, world space, facing the eye.
+Vec3 hitNormal(const TraceContext &Ctx, const ShapeData &Shape) {
+  if (Shape.Kind != SceneObject::Shape::Mesh) {
+    Vec3 N = normalize(transformNormal(Shape.Inverse, Ctx.ObjectNormal));
+    return dot(N, Ctx.Dir) > 0 ? scale(N, -1) : N;
+  }
+  const uint32_t *Tri = &Shape.Mesh->Triangles[size_t(Ctx.BestPrim) * 3];
+  Vec3 P0 = Shape.World[Tri[0]];
+  Vec3 Ng = normalize(cross(sub(Shape.World[Tri[1]], P0),
+                            sub(Shape.World[Tri[2]], P0)));
+  if (dot(Ng, Ctx.Dir) > 0)
+    Ng = scale(Ng, -1);
+  const std::vector<float> &Nv = Shape.Mesh->Normals;
+  if (Nv.empty())
+    return Ng;
+  const double Weight[3] = {1 - Ctx.U - Ctx.V, Ctx.U, Ctx.V};
+  Vec3 Ns{0, 0, 0};
+  for (int C = 0; C < 3; ++C) {
+    size_t V = size_t(Tri[C]) * 3;
+    Ns = add(Ns, scale(Vec3{Nv[V], Nv[V + 1], Nv[V + 2]}, Weight[C]));
+  }
+  Ns = transformNormal(Shape.Inverse, Ns);
+  double L = length(Ns);
+  if (!(L > 0 && std::isfinite(L)))
+    return Ng;
+  Ns = scale(Ns, 1 / L);
+  // Keep the shading normal on the side of the triangle that faces the eye.
+  return dot(Ns, Ng) < 0 ? scale(Ns, -1) : Ns;
+}
+
+void tracePixel(RTCScene Traced, const std::vector<ShapeData> &Shapes,
+                const CameraFrame &Frame, int I, int J, GBuffer &G) {
+  TraceContext Ctx;
+  rtcInitIntersectContext(&Ctx.Embree);
+  Ctx.Org = Frame.Eye;
+  Ctx.Dir = Frame.pixelRay(I, J);
+  RTCRayHit RH;
+  RH.ray.org_x = float(Ctx.Org.X);
+  RH.ray.org_y = float(Ctx.Org.Y);
+  RH.ray.org_z = float(Ctx.Org.Z);
+  RH.ray.dir_x = float(Ctx.Dir.X);
+  RH.ray.dir_y = float(Ctx.Dir.Y);
+  RH.ray.dir_z = float(Ctx.Dir.Z);
+  RH.ray.tnear = 0;
+  RH.ray.tfar = std::numeric_limits<float>::infinity();
+  RH.ray.time = 0;
+  RH.ray.mask = ~0u;
+  RH.ray.id = 0;
+  RH.ray.flags = 0;
+  RH.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  RH.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(Traced, &Ctx.Embree, &RH);
+  if (Ctx.BestGeom == RTC_INVALID_GEOMETRY_ID)
+    return;
+  Vec3 Hit = add(Ctx.Org, scale(Ctx.Dir, Ctx.BestT));
+  double ZCam = dot(sub(Hit, Frame.Eye), Frame.Forward);
+  Vec3 N = hitNormal(Ctx, Shapes[Ctx.BestGeom]);
+  size_t P = size_t(J) * size_t(G.Width) + size_t(I);
+  G.ObjectId[P] = Ctx.BestGeom + 1;
+  G.Depth[P] = float(1 / ZCam);
+  G.NormalX[P] = float(N.X);
+  G.NormalY[P] = float(N.Y);
+  G.NormalZ[P] = float(N.Z);
+}
+
 } // namespace
 
 Result<GBuffer> renderGBuffer(const Scene &S, int Width, int Height) {
@@ -558,74 +623,12 @@ Result<GBuffer> renderGBuffer(const Scene &S, int Width, int Height) {
   G.resize(W, H);
   G.Objects = std::move(Geometry);
   RTCScene Traced = Scn.get();
-  tbb::parallel_for(tbb::blocked_range<int>(0, H), [&](const tbb::blocked_range<int> &Rows) {
-    for (int J = Rows.begin(); J != Rows.end(); ++J)
-      for (int I = 0; I < W; ++I) {
-        TraceContext Ctx;
-        rtcInitIntersectContext(&Ctx.Embree);
-        Ctx.Org = Frame.Eye;
-        Ctx.Dir = Frame.pixelRay(I, J);
-        RTCRayHit RH;
-        RH.ray.org_x = float(Ctx.Org.X);
-        RH.ray.org_y = float(Ctx.Org.Y);
-        RH.ray.org_z = float(Ctx.Org.Z);
-        RH.ray.dir_x = float(Ctx.Dir.X);
-        RH.ray.dir_y = float(Ctx.Dir.Y);
-        RH.ray.dir_z = float(Ctx.Dir.Z);
-        RH.ray.tnear = 0;
-        RH.ray.tfar = std::numeric_limits<float>::infinity();
-        RH.ray.time = 0;
-        RH.ray.mask = ~0u;
-        RH.ray.id = 0;
-        RH.ray.flags = 0;
-        RH.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        RH.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(Traced, &Ctx.Embree, &RH);
-        if (Ctx.BestGeom == RTC_INVALID_GEOMETRY_ID)
-          continue;
-
-        const ShapeData &Shape = Shapes[Ctx.BestGeom];
-        Vec3 Hit = add(Ctx.Org, scale(Ctx.Dir, Ctx.BestT));
-        double ZCam = dot(sub(Hit, Frame.Eye), Frame.Forward);
-        Vec3 N;
-        if (Shape.Kind == SceneObject::Shape::Mesh) {
-          const uint32_t *Tri = &Shape.Mesh->Triangles[size_t(Ctx.BestPrim) * 3];
-          Vec3 P0 = Shape.World[Tri[0]];
-          Vec3 Ng = normalize(
-              cross(sub(Shape.World[Tri[1]], P0), sub(Shape.World[Tri[2]], P0)));
-          if (dot(Ng, Ctx.Dir) > 0)
-            Ng = scale(Ng, -1);
-          N = Ng;
-          if (!Shape.Mesh->Normals.empty()) {
-            const std::vector<float> &Nv = Shape.Mesh->Normals;
-            double W0 = 1 - Ctx.U - Ctx.V, W1 = Ctx.U, W2 = Ctx.V;
-            Vec3 Ns{0, 0, 0};
-            for (int C = 0; C < 3; ++C) {
-              double Wt = C == 0 ? W0 : C == 1 ? W1 : W2;
-              size_t V = size_t(Tri[C]) * 3;
-              Ns = add(Ns, scale(Vec3{Nv[V], Nv[V + 1], Nv[V + 2]}, Wt));
-            }
-            Ns = transformNormal(Shape.Inverse, Ns);
-            double L = length(Ns);
-            if (L > 0 && std::isfinite(L)) {
-              Ns = scale(Ns, 1 / L);
-              // Keep the shading normal on the side the geometry faces.
-              N = dot(Ns, Ng) < 0 ? scale(Ns, -1) : Ns;
-            }
-          }
-        } else {
-          N = normalize(transformNormal(Shape.Inverse, Ctx.ObjectNormal));
-          if (dot(N, Ctx.Dir) > 0)
-            N = scale(N, -1);
-        }
-        size_t P = size_t(J) * size_t(W) + size_t(I);
-        G.ObjectId[P] = Ctx.BestGeom + 1;
-        G.Depth[P] = float(1 / ZCam);
-        G.NormalX[P] = float(N.X);
-        G.NormalY[P] = float(N.Y);
-        G.NormalZ[P] = float(N.Z);
-      }
-  });
+  tbb::parallel_for(tbb::blocked_range<int>(0, H),
+                    [&](const tbb::blocked_range<int> &Rows) {
+                      for (int J = Rows.begin(); J != Rows.end(); ++J)
+                        for (int I = 0; I < W; ++I)
+                          tracePixel(Traced, Shapes, Frame, I, J, G);
+                    });
   if (!EmbreeError.empty())
     return Diagnostic::error("", "Embree: " + EmbreeError);
   return G;

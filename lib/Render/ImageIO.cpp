@@ -155,9 +155,9 @@ bool cameraFromViewInverse(const Mat4 &V, Vec3 &Eye, Vec3 &Right, Vec3 &Up,
   Up = scale(normalize(Col1), -1);
   Forward = normalize(sub(sub(Col3, scale(Right, dot(Col3, Right))),
                           scale(Up, dot(Col3, Up))));
+  // (right, up, forward) is a left-handed frame.
   return std::fabs(dot(Right, Up)) < 1e-9 && isFinite(Forward) &&
-         length(Forward) > 0.5 &&
-         dot(cross(Right, Up), Forward) < 0; // (right, up, forward) is left-handed
+         length(Forward) > 0.5 && dot(cross(Right, Up), Forward) < 0;
 }
 
 /// Finds a channel by any of Names: exact names first, then, for names with
@@ -193,7 +193,7 @@ int findChannel(const OIIO::ImageSpec &Spec,
   return -1;
 }
 
-std::string describeSize(const std::string &Path, int W, int H,
+std::string checkSize(const std::string &Path, int W, int H,
                          std::vector<Diagnostic> &D) {
   std::string Message;
   if (!checkImageSize(W, H, Message))
@@ -234,7 +234,7 @@ Result<Image> readImage(const std::string &Path) {
     return Diagnostic::error(Path, "cannot read image: " + oiioError(""));
   const OIIO::ImageSpec &Spec = In->spec();
   std::vector<Diagnostic> D;
-  describeSize(Path, Spec.width, Spec.height, D);
+  checkSize(Path, Spec.width, Spec.height, D);
   if (!D.empty())
     return D;
   if (Spec.nchannels < 1 || Spec.depth > 1)
@@ -282,7 +282,8 @@ Status writeGBuffer(const std::string &Path, const GBuffer &G) {
           Path, "cannot write G-buffer: object id " +
                     std::to_string(G.ObjectId[P]) + " at pixel (" +
                     std::to_string(P % G.Width) + ", " +
-                    std::to_string(P / G.Width) + ") exceeds the object count " +
+                    std::to_string(P / G.Width) +
+                    ") exceeds the object count " +
                     std::to_string(G.Objects.size()));
   if (G.Objects.size() > size_t(std::numeric_limits<int>::max()))
     return Diagnostic::error(Path, "cannot write G-buffer: too many objects");
@@ -360,7 +361,7 @@ Result<GBuffer> readGBuffer(const std::string &Path) {
     return Diagnostic::error(Path, "cannot read G-buffer: " + oiioError(""));
   const OIIO::ImageSpec Spec = In->spec();
   std::vector<Diagnostic> D;
-  describeSize(Path, Spec.width, Spec.height, D);
+  checkSize(Path, Spec.width, Spec.height, D);
   if (!D.empty())
     return D;
   if (Spec.depth > 1)

@@ -666,10 +666,26 @@ bool SceneParser::parseObject(const json &J, const std::string &Path,
 }
 
 /// Line and column (1-based) of a byte offset as nlohmann reports it (the
-/// count of bytes read, so the offending byte is at Byte - 1).
+/// count of bytes read, so the offending byte is at Byte - 1). nlohmann stops
+/// at the end of the offending token; like clang, point at its start.
 void lineColumn(const std::string &Text, size_t Byte, unsigned &Line,
                 unsigned &Column) {
   size_t End = std::min(Byte > 0 ? Byte - 1 : 0, Text.size());
+  auto isWordChar = [](char C) {
+    return std::isalnum((unsigned char)C) || C == '.' || C == '-' || C == '+';
+  };
+  if (End < Text.size() && End > 0) {
+    if (Text[End] == '"') {
+      size_t Open = Text.rfind('"', End - 1);
+      // An escaped quote inside the string is rare enough to ignore here.
+      if (Open != std::string::npos &&
+          Text.find('\n', Open) >= End)
+        End = Open;
+    } else if (isWordChar(Text[End])) {
+      while (End > 0 && isWordChar(Text[End - 1]))
+        --End;
+    }
+  }
   Line = 1;
   size_t LineStart = 0;
   for (size_t K = 0; K < End; ++K)

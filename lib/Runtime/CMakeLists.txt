@@ -1,7 +1,8 @@
 shaderjit_component(shaderjitRuntime
   Buffers.cpp
   Kernels.cpp
+  Specializer.cpp
   Parallel.cpp)
 target_link_libraries(shaderjitRuntime
-  PUBLIC shaderjitJIT shaderjitFrontend shaderjitRender TBB::tbb
+  PUBLIC shaderjitJIT shaderjitTransforms shaderjitFrontend shaderjitRender TBB::tbb
   PRIVATE shaderjit_llvm)

@@ -9,6 +9,7 @@
 #include "Frontend/Frontend.h"
 #include "Frontend/ShadeABI.h"
 #include "JIT/JIT.h"
+#include "Runtime/KernelRun.h"
 #include "Runtime/Parallel.h"
 #include "shaderjit/Engine.h"
 
@@ -29,24 +30,7 @@ public:
 
   void run(const PixelSpan &Span, const std::vector<double> &Uniforms,
            ColourPlanes &Out) const override {
-    Out.resize(Span.size(), Double);
-    KernelArgs A;
-    A.I = Span.I.data();
-    A.J = Span.J.data();
-    A.Depth = Span.Depth.data();
-    A.NormalX = Span.NormalX.data();
-    A.NormalY = Span.NormalY.data();
-    A.NormalZ = Span.NormalZ.data();
-    A.Uniforms = Uniforms.data();
-    if (Double) {
-      A.R = Out.R.data();
-      A.G = Out.G.data();
-      A.B = Out.B.data();
-    } else {
-      A.R = Out.Rf.data();
-      A.G = Out.Gf.data();
-      A.B = Out.Bf.data();
-    }
+    KernelArgs A = makeKernelArgs(Span, Uniforms, nullptr, &Out, Double);
     runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
                 Span.size());
   }
@@ -60,6 +44,35 @@ private:
 };
 
 } // namespace
+
+KernelArgs makeKernelArgs(const PixelSpan &Span,
+                          const std::vector<double> &Uniforms,
+                          const CacheBuffer *Cache, ColourPlanes *Out,
+                          bool DoubleOutput) {
+  KernelArgs A;
+  A.I = Span.I.data();
+  A.J = Span.J.data();
+  A.Depth = Span.Depth.data();
+  A.NormalX = Span.NormalX.data();
+  A.NormalY = Span.NormalY.data();
+  A.NormalZ = Span.NormalZ.data();
+  A.Uniforms = Uniforms.data();
+  if (Cache)
+    A.Planes = Cache->Pointers.data();
+  if (Out) {
+    Out->resize(Span.size(), DoubleOutput);
+    if (DoubleOutput) {
+      A.R = Out->R.data();
+      A.G = Out->G.data();
+      A.B = Out->B.data();
+    } else {
+      A.R = Out->Rf.data();
+      A.G = Out->Gf.data();
+      A.B = Out->Bf.data();
+    }
+  }
+  return A;
+}
 
 Result<std::shared_ptr<const OriginalKernel>>
 compileOriginal(const Shader &S, const KernelConfig &Config) {

@@ -1,1 +1,5 @@
-add_library(shaderjitTransforms INTERFACE)
+shaderjit_component(shaderjitTransforms
+  CacheLayout.cpp
+  SplitShader.cpp
+  Passes.cpp)
+target_link_libraries(shaderjitTransforms PUBLIC shaderjitAnalysis PRIVATE shaderjit_llvm)

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <unistd.h>
 
 using namespace shaderjit;
@@ -124,6 +125,126 @@ int runRender(const RenderOptions &O) {
   return 0;
 }
 
+/// Splits "a,b,c" (and repeated flags) into names.
+std::vector<std::string> splitList(const std::vector<std::string> &Items) {
+  std::vector<std::string> Out;
+  for (const std::string &Item : Items) {
+    size_t Start = 0;
+    while (Start <= Item.size()) {
+      size_t Comma = Item.find(',', Start);
+      std::string Name = Item.substr(Start, Comma - Start);
+      if (!Name.empty())
+        Out.push_back(Name);
+      if (Comma == std::string::npos)
+        break;
+      Start = Comma + 1;
+    }
+  }
+  return Out;
+}
+
+std::vector<std::string> sourceLines(const std::string &Source) {
+  std::vector<std::string> Lines;
+  size_t Start = 0;
+  while (Start < Source.size()) {
+    size_t End = Source.find('\n', Start);
+    if (End == std::string::npos)
+      End = Source.size();
+    Lines.push_back(Source.substr(Start, End - Start));
+    Start = End + 1;
+  }
+  return Lines;
+}
+
+/// Prints the shader's source with the dependent computations underlined,
+/// as the paper's Figure 1 does.
+void printMarkedSource(const Shader &S, const SpecializationInfo &Info) {
+  std::vector<std::string> Lines = sourceLines(S.source());
+  std::map<unsigned, std::string> Under;
+  for (auto [Line, Col] : Info.DependentMarks) {
+    if (Line == 0 || Line > Lines.size() || Col == 0)
+      continue;
+    const std::string &Text = Lines[Line - 1];
+    std::string &U = Under[Line];
+    U.resize(std::max(U.size(), Text.size()), ' ');
+    size_t C = Col - 1, E = C + 1;
+    auto Word = [](char Ch) { return isalnum((unsigned char)Ch) || Ch == '_'; };
+    if (C < Text.size() && Word(Text[C]))
+      while (E < Text.size() && Word(Text[E]))
+        ++E;
+    for (size_t K = C; K < E && K < U.size(); ++K)
+      U[K] = '~';
+  }
+  for (size_t K = 0; K < Lines.size(); ++K) {
+    printf("%4zu | %s\n", K + 1, Lines[K].c_str());
+    auto It = Under.find(unsigned(K + 1));
+    if (It != Under.end()) {
+      std::string U = It->second;
+      while (!U.empty() && U.back() == ' ')
+        U.pop_back();
+      printf("     | %s\n", U.c_str());
+    }
+  }
+}
+
+int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
+                  bool EmitLLVM, bool Explain, bool Fast) {
+  auto S = Shader::compileFile(Path);
+  if (!S)
+    return fail(S.diagnostics());
+  printWarnings(**S);
+  std::vector<std::string> Params = splitList(Raw);
+  if (Params.empty())
+    return fail({Diagnostic::error("--params", "name at least one parameter")});
+  SpecializeOptions Opts;
+  Opts.KeepIR = EmitLLVM || Explain;
+  Opts.Kernel.Fast = Fast;
+  auto Spec = specialize(**S, Params, Opts);
+  if (!Spec)
+    return fail(Spec.diagnostics());
+  const SpecializationInfo &Info = (*Spec)->info();
+  std::string Set;
+  for (const std::string &P : Info.Params)
+    Set += (Set.empty() ? "" : ", ") + P;
+  printf("%s specialized on {%s}\n\n", (*S)->name().c_str(), Set.c_str());
+  if (Info.Unspecialized)
+    printf("not split (%s): the reader is the unspecialized shader\n\n",
+           Info.Reason.c_str());
+  printf("Computations that depend on {%s} are underlined:\n\n", Set.c_str());
+  printMarkedSource(**S, Info);
+  std::vector<std::string> Lines = sourceLines((*S)->source());
+  printf("\nCache: %zu slots, %u bytes per pixel\n", Info.Slots.size(),
+         Info.BytesPerPixel);
+  for (size_t K = 0; K < Info.Slots.size(); ++K) {
+    const CacheSlotInfo &Slot = Info.Slots[K];
+    for (size_t V = 0; V < Slot.Values.size(); ++V) {
+      auto [Line, Col] = Slot.Locations[V];
+      std::string Where = Line ? "line " + std::to_string(Line) + ":" +
+                                     std::to_string(Col)
+                               : "";
+      printf("  slot %zu  %-6s %u B  %-12s %s\n", K, Slot.Type.c_str(),
+             Slot.ElemBytes, Where.c_str(), Slot.Instructions[V].c_str());
+      if (Line && Line <= Lines.size()) {
+        std::string Text = Lines[Line - 1];
+        size_t First = Text.find_first_not_of(" \t");
+        printf("            %s\n", First == std::string::npos
+                                        ? ""
+                                        : Text.substr(First).c_str());
+      }
+    }
+  }
+  printf("\nSpecialization: analysis and split %.2f ms, optimization %.2f ms, "
+         "JIT link %.2f ms\n",
+         Info.Timings.Analysis * 1e3, Info.Timings.Optimize * 1e3,
+         Info.Timings.Link * 1e3);
+  if (Explain)
+    printf("\n%s", Info.Classification.c_str());
+  if (EmitLLVM)
+    printf("\n; cache loader\n%s\n; cache reader\n%s", Info.LoaderIR.c_str(),
+           Info.ReaderIR.c_str());
+  return 0;
+}
+
 } // namespace
 
 int main(int Argc, char **Argv) {
@@ -155,6 +276,22 @@ int main(int Argc, char **Argv) {
       ->check(CLI::PositiveNumber);
   Render->add_option("--set", R.Sets, "Set a parameter: OBJECT.PARAM=VALUE");
 
+  std::string SpecPath;
+  std::vector<std::string> SpecParams;
+  bool EmitLLVM = false, Explain = false, Fast = false;
+  auto *Spec = App.add_subcommand(
+      "specialize",
+      "Show what a specialization caches, with the dependent code underlined");
+  Spec->add_option("shader", SpecPath, "Shader source file")->required();
+  Spec->add_option("-p,--params", SpecParams,
+                   "Parameter set: p[,q...] (repeatable)")
+      ->required();
+  Spec->add_flag("--emit-llvm", EmitLLVM, "Print the loader's and reader's IR");
+  Spec->add_flag("--explain", Explain,
+                 "Print every instruction's class (static, cache, uniform, "
+                 "dynamic)");
+  Spec->add_flag("--fast", Fast, "Compile in fast mode");
+
   try {
     App.parse(Argc, Argv);
   } catch (const CLI::ParseError &E) {
@@ -168,5 +305,7 @@ int main(int Argc, char **Argv) {
     return runCheck(CheckPaths);
   if (*Render)
     return runRender(R);
+  if (*Spec)
+    return runSpecialize(SpecPath, SpecParams, EmitLLVM, Explain, Fast);
   return 2;
 }

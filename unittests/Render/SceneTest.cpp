@@ -11,7 +11,9 @@
 
 #include "shaderjit/Scene.h"
 
+#include <array>
 #include <cmath>
+#include <set>
 
 using namespace shaderjit;
 using namespace shaderjit::testing;
@@ -142,6 +144,16 @@ TEST(SceneTest, JsonSyntaxErrorHasLineAndColumn) {
   EXPECT_EQ(D.Column, 18u) << "at the second comma";
   EXPECT_NE(D.Message.find("invalid JSON"), std::string::npos) << D.str();
   EXPECT_EQ(D.Message.find("json.exception"), std::string::npos) << D.str();
+}
+
+TEST(SceneTest, JsonSyntaxErrorPointsAtTheTokenStart) {
+  TempDir T;
+  auto D = expectErrors(T, "{\"camera\": {\"eye\": [0, 0, 5]\n  \"look_at\": [0, 0, 0]}}");
+  EXPECT_EQ(D[0].Line, 2u);
+  EXPECT_EQ(D[0].Column, 3u) << D[0].str();
+  D = expectErrors(T, "{\"camera\": {\"eye\": [0, 0, 5], \"fov_y\": 4O}}");
+  EXPECT_EQ(D[0].Line, 1u);
+  EXPECT_EQ(D[0].Column, 40u) << D[0].str();
 }
 
 TEST(SceneTest, TruncatedJson) {

@@ -1,1 +1,3 @@
-
+shaderjit_unittest(RuntimeTests
+  BitExactTest.cpp)
+target_link_libraries(RuntimeTests PRIVATE shaderjitSession shaderjitRuntime shaderjitRender)

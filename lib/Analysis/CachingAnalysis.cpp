@@ -1,0 +1,283 @@
+//===- CachingAnalysis.cpp - Static, cache, uniform, dynamic --------------===//
+///
+/// \file
+/// Classifies a shade function's instructions for a parameter set P (the
+/// paper's section 3.2; DESIGN.md section 5). A backward walk from the return
+/// finds what the cache reader needs:
+///
+/// 1. Seeds: the return instruction is reader-live.
+/// 2. For a reader-live instruction, its block must be reached correctly, so
+///    every branch controlling the block is reader-live; for a live phi, so
+///    is the branch ending each incoming block.
+/// 3. Each instruction operand X of a reader-live instruction is
+///    - reader-live itself if X depends on P (dynamic) or is uniform (the
+///      reader recomputes it once per run; it is never stored per pixel);
+///    - otherwise X is independent and varies per pixel: it is cached,
+///      unless the reader must recompute it (rematerialized, dynamic) because
+///      a) its type is not a scalar number (aggregates, pointers),
+///      b) it is a cast of an input the reader can read as cheaply,
+///      c) it lies under dependent control and cannot be speculated: safe
+///         to execute anywhere (no trap, no memory effect, not a phi) with
+///         every operand available at the anchor, the nearest dominator
+///         outside dependent control, where the loader then computes it;
+///      d) its store point lies in a loop and it is not invariant there
+///         (one slot holds one value per pixel).
+///    Only operands of reader-live instructions are cached, so cached values
+///    are maximal: no subexpression of a cached value is cached unless the
+///    reader uses it too (the paper's footnote 1).
+/// 4. What remains: uniform instructions are Uniform, the rest of the
+///    independent ones Static (loader only).
+///
+//===----------------------------------------------------------------------===//
+
+#include "Analysis/CachingAnalysis.h"
+
+#include "llvm/Analysis/LoopInfo.h"
+#include "llvm/Analysis/ValueTracking.h"
+#include "llvm/IR/CFG.h"
+#include "llvm/IR/Dominators.h"
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/Instructions.h"
+#include "llvm/Support/raw_ostream.h"
+
+using namespace llvm;
+
+namespace shaderjit {
+
+AnalysisKey CachingAnalysis::Key;
+
+const char *cacheClassName(CacheClass C) {
+  switch (C) {
+  case CacheClass::Static:
+    return "static";
+  case CacheClass::Cache:
+    return "cache";
+  case CacheClass::Uniform:
+    return "uniform";
+  case CacheClass::Dynamic:
+    return "dynamic";
+  }
+  return "?";
+}
+
+namespace {
+
+bool isCacheableType(const Type *T) {
+  return T->isDoubleTy() || T->isFloatTy() ||
+         (T->isIntegerTy() && T->getIntegerBitWidth() <= 64);
+}
+
+class Classifier {
+public:
+  Classifier(Function &F, const DependenceInfo &Deps,
+             const DependenceInfo &Varying, const DominatorTree &DT,
+             const LoopInfo &LI, CachingInfo &Out,
+             DenseSet<const Instruction *> &Live,
+             SetVector<Instruction *> &Cache,
+             DenseMap<const Instruction *, const char *> &Remat)
+      : F(F), Deps(Deps), Varying(Varying), DT(DT), LI(LI), Live(Live),
+        Cache(Cache), Remat(Remat) {}
+
+  void run();
+
+  DenseMap<const Instruction *, std::pair<BasicBlock *,
+                                          SmallVector<Instruction *, 8>>>
+      Speculations;
+
+private:
+  void markLive(Instruction *I) {
+    if (Live.insert(I).second)
+      Work.push_back(I);
+  }
+  void markBlock(BasicBlock *BB) {
+    if (!LiveBlocks.insert(BB).second)
+      return;
+    for (const BasicBlock *C : Deps.regions().controllers(BB))
+      markLive(const_cast<Instruction *>(C->getTerminator()));
+  }
+  bool isUniform(const Instruction *I) const {
+    return !Deps.isDependent(I) && !Varying.isDependent(I);
+  }
+  BasicBlock *anchorOf(BasicBlock *BB) const;
+  bool speculate(Instruction *I, BasicBlock *Anchor,
+                 SetVector<Instruction *> &Chain, unsigned Depth);
+  /// Why X cannot be cached, or null if it can.
+  const char *cannotCache(Instruction *X);
+  void operand(Instruction *X);
+
+  Function &F;
+  const DependenceInfo &Deps, &Varying;
+  const DominatorTree &DT;
+  const LoopInfo &LI;
+  DenseSet<const Instruction *> &Live;
+  SetVector<Instruction *> &Cache;
+  DenseMap<const Instruction *, const char *> &Remat;
+  SmallPtrSet<BasicBlock *, 32> LiveBlocks;
+  SmallVector<Instruction *, 64> Work;
+};
+
+BasicBlock *Classifier::anchorOf(BasicBlock *BB) const {
+  DomTreeNode *N = DT.getNode(BB);
+  while (N && Deps.isControlled(N->getBlock()))
+    N = N->getIDom();
+  return N ? N->getBlock() : nullptr;
+}
+
+bool Classifier::speculate(Instruction *I, BasicBlock *Anchor,
+                           SetVector<Instruction *> &Chain, unsigned Depth) {
+  if (Chain.contains(I) || DT.dominates(I->getParent(), Anchor))
+    return true; // Available at the end of the anchor.
+  if (Depth > 64 || isa<PHINode>(I) || Deps.isDependent(I) ||
+      !isSafeToSpeculativelyExecute(I) || I->mayReadOrWriteMemory())
+    return false;
+  for (Value *Op : I->operands())
+    if (auto *OpI = dyn_cast<Instruction>(Op))
+      if (!speculate(OpI, Anchor, Chain, Depth + 1))
+        return false;
+  Chain.insert(I);
+  return true;
+}
+
+const char *Classifier::cannotCache(Instruction *X) {
+  if (!isCacheableType(X->getType()))
+    return "not a scalar number";
+  if (isa<CastInst>(X) && isa<Argument>(X->getOperand(0)))
+    return "a cast of an input the reader reads as cheaply";
+  BasicBlock *StoreBB = X->getParent();
+  SmallVector<Instruction *, 8> Chain;
+  if (Deps.isControlled(X->getParent())) {
+    BasicBlock *Anchor = anchorOf(X->getParent());
+    SetVector<Instruction *> C;
+    if (!Anchor || !speculate(X, Anchor, C, 0))
+      return "under dependent control and not safe to speculate";
+    StoreBB = Anchor;
+    Chain.assign(C.begin(), C.end());
+  }
+  if (Loop *L = LI.getLoopFor(StoreBB)) {
+    while (L->getParentLoop())
+      L = L->getParentLoop();
+    SmallVector<Instruction *, 8> Roots = Chain;
+    if (Roots.empty())
+      Roots.push_back(X);
+    for (Instruction *R : Roots)
+      for (Value *Op : R->operands())
+        if (auto *OpI = dyn_cast<Instruction>(Op))
+          if (L->contains(OpI->getParent()) && !llvm::is_contained(Chain, OpI))
+            return "varies across iterations of a loop";
+    if (isa<PHINode>(X) && L->contains(X->getParent()))
+      return "varies across iterations of a loop";
+  }
+  if (!Chain.empty())
+    Speculations[X] = {StoreBB, std::move(Chain)};
+  return nullptr;
+}
+
+void Classifier::operand(Instruction *X) {
+  if (Live.contains(X) || Cache.contains(X))
+    return;
+  if (Deps.isDependent(X) || isUniform(X))
+    return markLive(X);
+  if (const char *Why = cannotCache(X)) {
+    Remat[X] = Why;
+    return markLive(X);
+  }
+  Cache.insert(X);
+  markBlock(X->getParent()); // The reader loads it where it was defined.
+}
+
+void Classifier::run() {
+  for (Instruction &I : instructions(F))
+    if (isa<ReturnInst>(I))
+      markLive(&I);
+  while (!Work.empty()) {
+    Instruction *I = Work.pop_back_val();
+    markBlock(I->getParent());
+    if (auto *Phi = dyn_cast<PHINode>(I))
+      for (BasicBlock *P : Phi->blocks()) {
+        markBlock(P);
+        if (P->getTerminator()->getNumSuccessors() > 1)
+          markLive(P->getTerminator());
+      }
+    for (Value *Op : I->operands())
+      if (auto *X = dyn_cast<Instruction>(Op))
+        operand(X);
+  }
+}
+
+} // namespace
+
+CacheClass CachingInfo::classify(const Instruction *I) const {
+  if (CacheValues.contains(const_cast<Instruction *>(I)))
+    return CacheClass::Cache;
+  if (!Deps->isDependent(I) && !Varying->isDependent(I))
+    return CacheClass::Uniform;
+  if (Deps->isDependent(I) || Rematerialized.contains(I))
+    return CacheClass::Dynamic;
+  return CacheClass::Static;
+}
+
+BasicBlock *CachingInfo::storeBlock(const Instruction *V) const {
+  auto It = Speculated.find(V);
+  return It == Speculated.end() ? const_cast<BasicBlock *>(V->getParent())
+                                : It->second.Anchor;
+}
+
+ArrayRef<Instruction *>
+CachingInfo::speculationChain(const Instruction *V) const {
+  auto It = Speculated.find(V);
+  return It == Speculated.end() ? ArrayRef<Instruction *>()
+                                : ArrayRef<Instruction *>(It->second.Chain);
+}
+
+StringRef CachingInfo::rematerializeReason(const Instruction *I) const {
+  auto It = Rematerialized.find(I);
+  return It == Rematerialized.end() ? StringRef() : StringRef(It->second);
+}
+
+bool CachingInfo::invalidate(Function &, const PreservedAnalyses &PA,
+                             FunctionAnalysisManager::Invalidator &) {
+  auto PAC = PA.getChecker<CachingAnalysis>();
+  return !PAC.preserved() && !PAC.preservedSet<AllAnalysesOn<Function>>();
+}
+
+void CachingInfo::print(raw_ostream &OS, const Function &F) const {
+  OS << "Caching for function '" << F.getName() << "':\n";
+  for (const BasicBlock &BB : F) {
+    OS << BB.getName() << ":\n";
+    for (const Instruction &I : BB) {
+      OS << "  ";
+      OS.indent(0) << cacheClassName(classify(&I));
+      OS.indent(8 - strlen(cacheClassName(classify(&I))));
+      OS << (Live.contains(&I) ? "R " : "  ");
+      I.print(OS);
+      if (isSpeculated(&I))
+        OS << "  ; speculated into %" << storeBlock(&I)->getName();
+      if (auto Why = rematerializeReason(&I); !Why.empty())
+        OS << "  ; recomputed: " << Why;
+      OS << "\n";
+    }
+  }
+}
+
+CachingInfo CachingAnalysis::run(Function &F, FunctionAnalysisManager &FAM) {
+  CachingInfo CI;
+  CI.Deps = &FAM.getResult<DependenceAnalysis>(F);
+  CI.Varying = &FAM.getResult<VaryingAnalysis>(F);
+  auto &DT = FAM.getResult<DominatorTreeAnalysis>(F);
+  auto &LI = FAM.getResult<LoopAnalysis>(F);
+  Classifier C(F, *CI.Deps, *CI.Varying, DT, LI, CI, CI.Live, CI.CacheValues,
+               CI.Rematerialized);
+  C.run();
+  for (auto &[V, S] : C.Speculations)
+    if (CI.CacheValues.contains(const_cast<Instruction *>(V)))
+      CI.Speculated[V] = {S.first, S.second};
+  return CI;
+}
+
+PreservedAnalyses CachingAnalysisPrinterPass::run(Function &F,
+                                                  FunctionAnalysisManager &FAM) {
+  FAM.getResult<CachingAnalysis>(F).print(OS, F);
+  return PreservedAnalyses::all();
+}
+
+} // namespace shaderjit

@@ -1,0 +1,59 @@
+//===- Analysis/ControlRegions.h - What each branch controls ----*- C++ -*-===//
+///
+/// \file
+/// For every block ending in a multi-way branch B: its immediate
+/// post-dominator IPD(B), the blocks it controls (reachable from its
+/// successors without passing IPD(B) or B itself) and the joins where its
+/// paths meet (blocks reached from two different successors, IPD(B)
+/// included). A value's phi at such a join selects by B's direction; a block
+/// in the region runs or not by B's direction.
+///
+//===----------------------------------------------------------------------===//
+#ifndef SHADERJIT_ANALYSIS_CONTROLREGIONS_H
+#define SHADERJIT_ANALYSIS_CONTROLREGIONS_H
+
+#include "llvm/ADT/DenseMap.h"
+#include "llvm/ADT/SmallPtrSet.h"
+#include "llvm/ADT/SmallVector.h"
+
+namespace llvm {
+class BasicBlock;
+class Function;
+class PostDominatorTree;
+} // namespace llvm
+
+namespace shaderjit {
+
+struct BranchRegion {
+  const llvm::BasicBlock *Branch = nullptr;
+  /// Null when the branch's paths never meet again (they reach no common
+  /// block before the function's end, e.g. an endless loop on one side).
+  const llvm::BasicBlock *IPD = nullptr;
+  llvm::SmallPtrSet<const llvm::BasicBlock *, 16> Blocks;
+  llvm::SmallPtrSet<const llvm::BasicBlock *, 8> Joins;
+};
+
+class ControlRegions {
+public:
+  ControlRegions(const llvm::Function &F, const llvm::PostDominatorTree &PDT);
+
+  /// The region of the branch ending BranchBlock, or null for a block with
+  /// fewer than two distinct successors.
+  const BranchRegion *regionOf(const llvm::BasicBlock *BranchBlock) const;
+  /// Branch blocks whose region contains BB.
+  llvm::ArrayRef<const llvm::BasicBlock *>
+  controllers(const llvm::BasicBlock *BB) const;
+  /// Branch blocks of which BB is a join.
+  llvm::ArrayRef<const llvm::BasicBlock *>
+  joinsOf(const llvm::BasicBlock *BB) const;
+
+private:
+  llvm::DenseMap<const llvm::BasicBlock *, BranchRegion> Regions;
+  llvm::DenseMap<const llvm::BasicBlock *,
+                 llvm::SmallVector<const llvm::BasicBlock *, 4>>
+      Controllers, Joins;
+};
+
+} // namespace shaderjit
+
+#endif

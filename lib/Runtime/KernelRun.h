@@ -1,0 +1,19 @@
+//===- Runtime/KernelRun.h - Filling KernelArgs -----------------*- C++ -*-===//
+#ifndef SHADERJIT_RUNTIME_KERNELRUN_H
+#define SHADERJIT_RUNTIME_KERNELRUN_H
+
+#include "JIT/Kernel.h"
+#include "shaderjit/Engine.h"
+
+namespace shaderjit {
+
+/// Arguments for a kernel over Span; Out (resized here) may be null for a
+/// loader, Cache null for the original shader.
+KernelArgs makeKernelArgs(const PixelSpan &Span,
+                          const std::vector<double> &Uniforms,
+                          const CacheBuffer *Cache, ColourPlanes *Out,
+                          bool DoubleOutput);
+
+} // namespace shaderjit
+
+#endif

@@ -1,0 +1,241 @@
+//===- Specializer.cpp - Specialize, split and compile --------------------===//
+///
+/// \file
+/// specialize(S, P):
+/// 1. Parse a private copy of S's canonical module and mark the arguments
+///    of P with "shaderjit.dependent".
+/// 2. Run the caching analysis and split sj.shade into sj.loader and
+///    sj.reader with their cache layout (lib/Analysis, lib/Transforms).
+/// 3. Wrap both in pixel loops (buildKernel) and compile them in one JIT
+///    module. If splitting fails, the reader is the unspecialized shader and
+///    the loader does nothing: slower, never wrong.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Analysis/CachingAnalysis.h"
+#include "Frontend/Frontend.h"
+#include "Frontend/ShadeABI.h"
+#include "JIT/JIT.h"
+#include "Runtime/KernelRun.h"
+#include "Runtime/Parallel.h"
+#include "Transforms/Passes.h"
+#include "Transforms/SplitShader.h"
+#include "shaderjit/Engine.h"
+
+#include "llvm/IR/DebugInfo.h"
+#include "llvm/IR/DebugInfoMetadata.h"
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/LLVMContext.h"
+#include "llvm/IR/Module.h"
+#include "llvm/Passes/PassBuilder.h"
+#include "llvm/Support/raw_ostream.h"
+
+#include <chrono>
+#include <set>
+
+using namespace llvm;
+
+namespace shaderjit {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point T0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+      .count();
+}
+
+std::string typeName(Type *T) {
+  if (T->isDoubleTy())
+    return "double";
+  if (T->isFloatTy())
+    return "float";
+  if (T->isIntegerTy(1))
+    return "bool";
+  std::string S;
+  raw_string_ostream OS(S);
+  T->print(OS);
+  return OS.str();
+}
+
+std::string valueName(const Value *V) {
+  std::string S;
+  raw_string_ostream OS(S);
+  V->printAsOperand(OS, /*PrintType=*/false);
+  return OS.str();
+}
+
+class JITSpecialization : public Specialization {
+public:
+  JITSpecialization(std::unique_ptr<CompiledModule> Code, SpecializationInfo I,
+                    bool Double, bool HasLoader)
+      : Code(std::move(Code)), Info(std::move(I)), Double(Double),
+        HasLoader(HasLoader) {}
+
+  const SpecializationInfo &info() const override { return Info; }
+
+  void runLoader(const PixelSpan &Span, const std::vector<double> &Uniforms,
+                 CacheBuffer &Cache) const override {
+    if (!HasLoader)
+      return;
+    KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, nullptr, Double);
+    runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
+                Span.size());
+  }
+
+  void runReader(const PixelSpan &Span, const std::vector<double> &Uniforms,
+                 const CacheBuffer &Cache, ColourPlanes &Out) const override {
+    KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, &Out, Double);
+    runParallel(reinterpret_cast<KernelFn>(Code->symbols().back()), A,
+                Span.size());
+  }
+
+private:
+  std::unique_ptr<CompiledModule> Code;
+  SpecializationInfo Info;
+  bool Double;
+  bool HasLoader;
+};
+
+/// The position in the shader's own file of I: for inlined library code,
+/// the call in the shader.
+std::pair<unsigned, unsigned> shaderLocation(const Instruction &I) {
+  const DILocation *L = I.getDebugLoc().get();
+  if (!L)
+    return {0, 0};
+  while (const DILocation *At = L->getInlinedAt())
+    L = At;
+  return {L->getLine(), L->getColumn()};
+}
+
+std::string printFunction(const Function &F) {
+  std::string S;
+  raw_string_ostream OS(S);
+  F.print(OS);
+  return OS.str();
+}
+
+} // namespace
+
+CacheBuffer Specialization::allocateCache(size_t N) const {
+  CacheBuffer C;
+  C.Pixels = N;
+  for (const CacheSlotInfo &Slot : info().Slots) {
+    C.Planes.emplace_back(N * Slot.ElemBytes);
+    C.Pointers.push_back(C.Planes.back().data());
+  }
+  return C;
+}
+
+Result<std::shared_ptr<const Specialization>>
+specialize(const Shader &S, const std::vector<std::string> &Params,
+           const SpecializeOptions &Options) {
+  auto Fail = [&](const std::string &Msg) {
+    return Result<std::shared_ptr<const Specialization>>(
+        Diagnostic::error(S.fileName(), Msg));
+  };
+  if (Params.empty())
+    return Fail("specialize on at least one control parameter");
+  auto T0 = std::chrono::steady_clock::now();
+  Expected<JITEngine &> Engine = JITEngine::get();
+  if (!Engine)
+    return Fail(toString(Engine.takeError()));
+  auto Ctx = std::make_unique<LLVMContext>();
+  Expected<std::unique_ptr<Module>> MOr = loadShaderModule(S, *Ctx);
+  if (!MOr)
+    return Fail(toString(MOr.takeError()));
+  std::unique_ptr<Module> M = std::move(*MOr);
+  Function *F = M->getFunction(shadeabi::ShadeFunction);
+
+  SpecializationInfo Info;
+  for (const std::string &P : Params) {
+    int K = S.findParam(P);
+    if (K < 0)
+      return Fail("shader '" + S.name() + "' has no control parameter '" + P +
+                  "'");
+    if (std::find(Info.Params.begin(), Info.Params.end(), P) !=
+        Info.Params.end())
+      continue;
+    Info.Params.push_back(P);
+    F->addParamAttr(shadeabi::ArgFirstParam + K,
+                    Attribute::get(*Ctx, shadeabi::DependentAttr));
+  }
+  Engine->configureModule(*M);
+
+  PassBuilder PB;
+  registerShaderjitPasses(PB);
+  LoopAnalysisManager LAM;
+  FunctionAnalysisManager FAM;
+  CGSCCAnalysisManager CGAM;
+  ModuleAnalysisManager MAM;
+  PB.registerModuleAnalyses(MAM);
+  PB.registerCGSCCAnalyses(CGAM);
+  PB.registerFunctionAnalyses(FAM);
+  PB.registerLoopAnalyses(LAM);
+  PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+
+  KernelOptions KOpts;
+  KOpts.Mode = Options.Kernel.Fast ? MathMode::Fast : MathMode::Exact;
+  KOpts.DoubleOutput = Options.Kernel.DoubleOutput;
+  std::vector<std::string> Names;
+  Expected<SplitResult> Split =
+      splitShader(*F, FAM, "sj.loader", "sj.reader");
+  if (Split) {
+    for (const CachePlane &P : Split->Layout.Planes) {
+      CacheSlotInfo Slot;
+      Slot.ElemBytes = P.ElemBytes;
+      Slot.Type = typeName(P.Values.front()->getType());
+      for (const Instruction *V : P.Values) {
+        Slot.Values.push_back(valueName(V));
+        std::string Text;
+        raw_string_ostream OS(Text);
+        V->print(OS);
+        Slot.Instructions.push_back(StringRef(OS.str()).trim().str());
+        Slot.Locations.push_back(shaderLocation(*V));
+      }
+      Info.Slots.push_back(std::move(Slot));
+    }
+    Info.BytesPerPixel = Split->Layout.bytesPerPixel();
+    if (Options.KeepIR) {
+      Info.LoaderIR = printFunction(*Split->Loader);
+      Info.ReaderIR = printFunction(*Split->Reader);
+    }
+    unsigned NumPlanes = Split->Layout.Planes.size();
+    buildKernel(*M, *Split->Loader, "sj.loader.kernel", KernelKind::Loader,
+                NumPlanes, KOpts);
+    buildKernel(*M, *Split->Reader, "sj.reader.kernel", KernelKind::Reader,
+                NumPlanes, KOpts);
+    Names = {"sj.loader.kernel", "sj.reader.kernel"};
+  } else {
+    Info.Unspecialized = true;
+    Info.Reason = toString(Split.takeError());
+    buildKernel(*M, *F, "sj.reader.kernel", KernelKind::Original, 0, KOpts);
+    Names = {"sj.reader.kernel"};
+  }
+  if (Options.KeepIR) {
+    raw_string_ostream OS(Info.Classification);
+    FAM.getResult<CachingAnalysis>(*F).print(OS, *F);
+  }
+  const DependenceInfo &Deps = FAM.getResult<DependenceAnalysis>(*F);
+  std::set<std::pair<unsigned, unsigned>> Marks;
+  for (Instruction &I : instructions(*F))
+    if (Deps.isDependent(&I) && !isa<PHINode>(I) && !I.isTerminator())
+      if (auto Loc = shaderLocation(I); Loc.first)
+        Marks.insert(Loc);
+  Info.DependentMarks.assign(Marks.begin(), Marks.end());
+  FAM.clear();
+  // Debug locations served the explanation; code generation needs none.
+  StripDebugInfo(*M);
+  Info.Timings.Analysis = secondsSince(T0);
+
+  auto Code = Engine->compile(std::move(M), std::move(Ctx), Names, KOpts.Mode);
+  if (!Code)
+    return Fail(toString(Code.takeError()));
+  Info.Timings.Optimize = (*Code)->timings().Optimize;
+  Info.Timings.Link = (*Code)->timings().Link;
+  bool HasLoader = Names.size() == 2;
+  return std::shared_ptr<const Specialization>(
+      std::make_shared<JITSpecialization>(std::move(*Code), std::move(Info),
+                                          KOpts.DoubleOutput, HasLoader));
+}
+
+} // namespace shaderjit

@@ -1,0 +1,40 @@
+//===- Passes.cpp - Register shaderjit's passes ---------------------------===//
+
+#include "Transforms/Passes.h"
+#include "Analysis/CachingAnalysis.h"
+#include "Analysis/DependenceAnalysis.h"
+#include "Transforms/SplitShader.h"
+
+#include "llvm/Passes/PassBuilder.h"
+#include "llvm/Support/raw_ostream.h"
+
+using namespace llvm;
+
+namespace shaderjit {
+
+void registerShaderjitPasses(PassBuilder &PB) {
+  PB.registerAnalysisRegistrationCallback([](FunctionAnalysisManager &FAM) {
+    FAM.registerPass([] { return DependenceAnalysis(); });
+    FAM.registerPass([] { return VaryingAnalysis(); });
+    FAM.registerPass([] { return CachingAnalysis(); });
+  });
+  PB.registerPipelineParsingCallback(
+      [](StringRef Name, FunctionPassManager &FPM,
+         ArrayRef<PassBuilder::PipelineElement>) {
+        if (Name == "print<shaderjit-deps>") {
+          FPM.addPass(DependenceAnalysisPrinterPass(outs()));
+          return true;
+        }
+        if (Name == "print<shaderjit-caching>") {
+          FPM.addPass(CachingAnalysisPrinterPass(outs()));
+          return true;
+        }
+        if (Name == "shaderjit-split") {
+          FPM.addPass(SplitShaderPass());
+          return true;
+        }
+        return false;
+      });
+}
+
+} // namespace shaderjit

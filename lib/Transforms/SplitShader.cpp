@@ -1,0 +1,339 @@
+//===- SplitShader.cpp - Loader/reader splitting --------------------------===//
+///
+/// \file
+/// Splits a classified shade function (CachingAnalysis) into a cache loader
+/// and a cache reader, the paper's Figures 5 and 6 on SSA:
+///
+/// Loader (Figure 5):
+/// 1. Clone F with (ptr %planes, i64 %pixel) appended.
+/// 2. Store each cached value into its plane right after its definition;
+///    a value speculated out of dependent control is cloned, with the chain
+///    of operands it needs, at the end of its anchor block and stored there.
+/// 3. Replace every branch on a dependent condition by a jump to its
+///    immediate post-dominator: the loader never runs dependent control,
+///    and nothing it needs lives in the skipped region.
+/// 4. Delete the dependent instructions and return poison; only static,
+///    uniform and cached computation remains.
+///
+/// Reader (Figure 6):
+/// 1. Clone F likewise.
+/// 2. Replace each cached value by a load from its plane at the same place,
+///    so loads happen on the paths where the loader stored.
+/// 3. Replace every branch the reader does not need (one controlling no
+///    reader-live code) by a jump to its post-dominator.
+/// 4. Delete everything that is not reader-live: static values and unused
+///    uniform ones.
+///
+/// Both functions are verified; any failure is returned as an error, and
+/// the caller then keeps the unspecialized shader, which is always correct.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Transforms/SplitShader.h"
+#include "Analysis/CachingAnalysis.h"
+#include "Frontend/ShadeABI.h"
+
+#include "llvm/Analysis/PostDominators.h"
+#include "llvm/IR/CFG.h"
+#include "llvm/IR/IRBuilder.h"
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/Instructions.h"
+#include "llvm/IR/Module.h"
+#include "llvm/IR/Verifier.h"
+#include "llvm/Support/raw_ostream.h"
+#include "llvm/Transforms/Utils/Cloning.h"
+#include "llvm/Transforms/Utils/Local.h"
+#include "llvm/Transforms/Utils/ValueMapper.h"
+
+using namespace llvm;
+
+namespace shaderjit {
+
+namespace {
+
+Error splitError(const Twine &Msg) {
+  return createStringError(inconvertibleErrorCode(), Msg);
+}
+
+/// A clone of F with the plane arguments appended, and the map back.
+struct Clone {
+  Function *NF = nullptr;
+  ValueToValueMapTy VMap;
+  DenseMap<const Value *, const Value *> Orig;
+
+  template <typename T> T *get(const T *V) {
+    return cast<T>(VMap[const_cast<T *>(V)]);
+  }
+  const Value *orig(const Value *V) const { return Orig.lookup(V); }
+  Argument *planes() { return NF->getArg(NF->arg_size() - 2); }
+  Argument *pixel() { return NF->getArg(NF->arg_size() - 1); }
+};
+
+void cloneWithPlanes(Function &F, const Twine &Name, Clone &C) {
+  LLVMContext &Ctx = F.getContext();
+  SmallVector<Type *, 80> Tys(F.getFunctionType()->params());
+  Tys.push_back(PointerType::getUnqual(Ctx));
+  Tys.push_back(Type::getInt64Ty(Ctx));
+  C.NF = Function::Create(FunctionType::get(F.getReturnType(), Tys, false),
+                          GlobalValue::InternalLinkage, Name, F.getParent());
+  for (Argument &A : F.args()) {
+    C.VMap[&A] = C.NF->getArg(A.getArgNo());
+    C.NF->getArg(A.getArgNo())->setName(A.getName());
+  }
+  C.planes()->setName("planes");
+  C.pixel()->setName("pixel");
+  SmallVector<ReturnInst *, 2> Returns;
+  CloneFunctionInto(C.NF, &F, C.VMap, CloneFunctionChangeType::LocalChangesOnly,
+                    Returns);
+  // CloneFunctionInto copied F's external linkage attributes.
+  C.NF->setLinkage(GlobalValue::InternalLinkage);
+  C.NF->setDSOLocal(true);
+  for (auto It = C.VMap.begin(), E = C.VMap.end(); It != E; ++It)
+    C.Orig[It->second] = It->first;
+}
+
+/// The address of pixel %pixel in plane Plane.
+Value *planeAddress(IRBuilder<> &B, Clone &C, unsigned Plane, Type *ElemTy) {
+  Type *Ptr = PointerType::getUnqual(B.getContext());
+  LoadInst *Base =
+      B.CreateLoad(Ptr, B.CreateConstInBoundsGEP1_64(Ptr, C.planes(), Plane),
+                   "plane" + Twine(Plane));
+  // The plane table does not change during a kernel run.
+  Base->setMetadata(LLVMContext::MD_invariant_load,
+                    MDNode::get(B.getContext(), {}));
+  return B.CreateInBoundsGEP(ElemTy, Base, C.pixel());
+}
+
+BasicBlock *uniqueReturnBlock(Function &F) {
+  BasicBlock *Ret = nullptr;
+  for (BasicBlock &BB : F)
+    if (isa<ReturnInst>(BB.getTerminator())) {
+      if (Ret)
+        return nullptr;
+      Ret = &BB;
+    }
+  return Ret;
+}
+
+/// Replaces BB's terminator by a jump to Target. Phis of Target that gain BB
+/// as a predecessor get poison from it; MayBePoison says whether that is
+/// acceptable for a phi.
+Error skipRegion(BasicBlock *BB, BasicBlock *Target,
+                 function_ref<bool(PHINode *)> MayBePoison) {
+  Instruction *T = BB->getTerminator();
+  SmallPtrSet<BasicBlock *, 4> Succs;
+  for (BasicBlock *S : successors(BB))
+    Succs.insert(S);
+  bool WasPred = Succs.contains(Target);
+  for (PHINode &Phi : Target->phis()) {
+    if (!WasPred && !MayBePoison(&Phi))
+      return splitError("a value needed after a skipped branch has no "
+                        "definition on the skipping edge");
+  }
+  for (BasicBlock *S : Succs)
+    if (S != Target)
+      S->removePredecessor(BB, /*KeepOneInputPHIs=*/true);
+  for (PHINode &Phi : Target->phis()) {
+    if (WasPred) {
+      // Keep a single entry for the one remaining edge.
+      Value *V = Phi.getIncomingValueForBlock(BB);
+      while (Phi.getBasicBlockIndex(BB) >= 0)
+        Phi.removeIncomingValue(BB, /*DeletePHIIfEmpty=*/false);
+      Phi.addIncoming(V, BB);
+    } else {
+      Phi.addIncoming(PoisonValue::get(Phi.getType()), BB);
+    }
+  }
+  BranchInst::Create(Target, T->getIterator());
+  T->eraseFromParent();
+  return Error::success();
+}
+
+/// Erases instructions Keep rejects, after replacing their uses by poison.
+void eraseUnless(Function &F, function_ref<bool(Instruction &)> Keep) {
+  SmallVector<Instruction *, 64> Dead;
+  for (Instruction &I : instructions(F))
+    if (!I.isTerminator() && !Keep(I))
+      Dead.push_back(&I);
+  for (Instruction *I : Dead)
+    I->replaceAllUsesWith(PoisonValue::get(I->getType()));
+  for (Instruction *I : Dead)
+    I->eraseFromParent();
+}
+
+void cleanUp(Function &F) {
+  removeUnreachableBlocks(F);
+  bool Changed = true;
+  while (Changed) {
+    Changed = false;
+    SmallVector<Instruction *, 32> Dead;
+    for (Instruction &I : instructions(F))
+      if (isInstructionTriviallyDead(&I))
+        Dead.push_back(&I);
+    for (Instruction *I : Dead)
+      I->eraseFromParent();
+    Changed = !Dead.empty();
+  }
+}
+
+Error verify(Function &F, StringRef What) {
+  std::string Msg;
+  raw_string_ostream OS(Msg);
+  if (verifyFunction(F, &OS))
+    return splitError("the " + What + " does not verify: " + OS.str());
+  return Error::success();
+}
+
+Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
+                                 const CacheLayout &Layout,
+                                 const PostDominatorTree &PDT,
+                                 const Twine &Name) {
+  const DependenceInfo &Deps = CI.dependence();
+  Clone C;
+  cloneWithPlanes(F, Name, C);
+  IRBuilder<> B(F.getContext());
+  for (Instruction *V : CI.cacheValues()) {
+    unsigned Plane = Layout.PlaneOf.lookup(V);
+    Type *Elem = CacheLayout::storageType(V->getType());
+    Value *Stored;
+    if (CI.isSpeculated(V)) {
+      BasicBlock *Anchor = C.get(CI.storeBlock(V));
+      B.SetInsertPoint(Anchor->getTerminator());
+      ValueToValueMapTy Spec;
+      for (Instruction *I : CI.speculationChain(V)) {
+        Instruction *Copy = C.get(I)->clone();
+        Copy->setName(I->getName() + ".spec");
+        RemapInstruction(Copy, Spec, RF_IgnoreMissingLocals | RF_NoModuleLevelChanges);
+        B.Insert(Copy);
+        Spec[C.get(I)] = Copy;
+      }
+      Stored = Spec[C.get(V)];
+    } else {
+      Instruction *VC = C.get(V);
+      if (isa<PHINode>(VC))
+        B.SetInsertPoint(VC->getParent(), VC->getParent()->getFirstInsertionPt());
+      else
+        B.SetInsertPoint(VC->getNextNode());
+      Stored = VC;
+    }
+    if (Elem != V->getType())
+      Stored = B.CreateZExt(Stored, Elem);
+    B.CreateStore(Stored, planeAddress(B, C, Plane, Elem));
+  }
+
+  BasicBlock *Exit = uniqueReturnBlock(*C.NF);
+  if (!Exit)
+    return splitError("the shade function has several returns");
+  for (BasicBlock &BB : F) {
+    const BranchRegion *R = Deps.regions().regionOf(&BB);
+    if (!R || !Deps.isDependent(BB.getTerminator()))
+      continue;
+    BasicBlock *Target = R->IPD ? C.get(R->IPD) : Exit;
+    if (Error E = skipRegion(C.get(&BB), Target, [&](PHINode *Phi) {
+          const Value *O = C.orig(Phi);
+          return !O || Deps.isDependent(O);
+        }))
+      return std::move(E);
+  }
+  for (BasicBlock &BB : *C.NF)
+    if (auto *Ret = dyn_cast<ReturnInst>(BB.getTerminator()))
+      if (Ret->getReturnValue())
+        Ret->setOperand(0, PoisonValue::get(Ret->getReturnValue()->getType()));
+  eraseUnless(*C.NF, [&](Instruction &I) {
+    const Value *O = C.orig(&I);
+    return !O || !Deps.isDependent(O);
+  });
+  cleanUp(*C.NF);
+  if (Error E = verify(*C.NF, "cache loader"))
+    return std::move(E);
+  (void)PDT;
+  return C.NF;
+}
+
+Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
+                                 const CacheLayout &Layout,
+                                 const Twine &Name) {
+  const DependenceInfo &Deps = CI.dependence();
+  Clone C;
+  cloneWithPlanes(F, Name, C);
+  IRBuilder<> B(F.getContext());
+  for (Instruction *V : CI.cacheValues()) {
+    Instruction *VC = C.get(V);
+    unsigned Plane = Layout.PlaneOf.lookup(V);
+    Type *Elem = CacheLayout::storageType(V->getType());
+    if (isa<PHINode>(VC))
+      B.SetInsertPoint(VC->getParent(), VC->getParent()->getFirstInsertionPt());
+    else
+      B.SetInsertPoint(VC);
+    Value *L = B.CreateLoad(Elem, planeAddress(B, C, Plane, Elem),
+                            V->getName() + ".cached");
+    if (Elem != V->getType())
+      L = B.CreateTrunc(L, V->getType());
+    VC->replaceAllUsesWith(L);
+    C.Orig.erase(VC);
+    VC->eraseFromParent();
+  }
+
+  BasicBlock *Exit = uniqueReturnBlock(*C.NF);
+  if (!Exit)
+    return splitError("the shade function has several returns");
+  for (BasicBlock &BB : F) {
+    const BranchRegion *R = Deps.regions().regionOf(&BB);
+    if (!R || CI.isReaderLive(BB.getTerminator()))
+      continue;
+    BasicBlock *Target = R->IPD ? C.get(R->IPD) : Exit;
+    if (Error E = skipRegion(C.get(&BB), Target, [&](PHINode *Phi) {
+          const Value *O = C.orig(Phi);
+          return !O || !CI.isReaderLive(cast<Instruction>(O));
+        }))
+      return std::move(E);
+  }
+  eraseUnless(*C.NF, [&](Instruction &I) {
+    const Value *O = C.orig(&I);
+    return !O || CI.isReaderLive(cast<Instruction>(O));
+  });
+  cleanUp(*C.NF);
+  if (Error E = verify(*C.NF, "cache reader"))
+    return std::move(E);
+  return C.NF;
+}
+
+} // namespace
+
+Expected<SplitResult> splitShader(Function &F, FunctionAnalysisManager &FAM,
+                                  const Twine &LoaderName,
+                                  const Twine &ReaderName) {
+  const CachingInfo &CI = FAM.getResult<CachingAnalysis>(F);
+  auto &PDT = FAM.getResult<PostDominatorTreeAnalysis>(F);
+  SplitResult R;
+  R.Layout = computeCacheLayout(CI);
+  Expected<Function *> Loader = buildLoader(F, CI, R.Layout, PDT, LoaderName);
+  if (!Loader)
+    return Loader.takeError();
+  Expected<Function *> Reader = buildReader(F, CI, R.Layout, ReaderName);
+  if (!Reader) {
+    (*Loader)->eraseFromParent();
+    return Reader.takeError();
+  }
+  R.Loader = *Loader;
+  R.Reader = *Reader;
+  return R;
+}
+
+PreservedAnalyses SplitShaderPass::run(Function &F,
+                                       FunctionAnalysisManager &FAM) {
+  bool HasSeed = false;
+  for (Argument &A : F.args())
+    HasSeed |= F.getAttributes().hasParamAttr(A.getArgNo(),
+                                              shadeabi::DependentAttr);
+  if (!HasSeed)
+    return PreservedAnalyses::all();
+  Expected<SplitResult> R =
+      splitShader(F, FAM, F.getName() + ".loader", F.getName() + ".reader");
+  if (!R)
+    errs() << "shaderjit-split: " << F.getName() << ": "
+           << toString(R.takeError()) << "\n";
+  return PreservedAnalyses::all();
+}
+
+} // namespace shaderjit
