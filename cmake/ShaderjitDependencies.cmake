@@ -19,8 +19,6 @@ target_include_directories(shaderjit_llvm SYSTEM INTERFACE
   ${LLVM_INCLUDE_DIRS} ${CLANG_INCLUDE_DIRS})
 target_compile_definitions(shaderjit_llvm INTERFACE ${LLVM_DEFINITIONS})
 target_link_libraries(shaderjit_llvm INTERFACE clang-cpp LLVM)
-# Debian's LLVM is built without exceptions; RTTI is on.
-target_compile_options(shaderjit_llvm INTERFACE -fno-exceptions)
 
 find_package(embree 3 REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)

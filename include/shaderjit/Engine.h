@@ -133,6 +133,56 @@ Result<std::shared_ptr<const Specialization>>
 specialize(const Shader &S, const std::vector<std::string> &Params,
            const SpecializeOptions &Options = {});
 
+struct EngineOptions {
+  /// Keep compiled specializations on disk across processes.
+  bool DiskCache = true;
+  /// The disk cache's folder; empty means $SHADERJIT_CACHE_DIR, else
+  /// $XDG_CACHE_HOME/shaderjit, else ~/.cache/shaderjit.
+  std::string CacheDir;
+};
+
+struct EngineStats {
+  unsigned MemoryHits = 0;
+  unsigned DiskHits = 0;
+  unsigned Compiles = 0;
+  /// Disk entries ignored because they were corrupt, truncated or stale.
+  unsigned DiskRejects = 0;
+};
+
+/// Compiles specializations on demand and caches them in memory and on
+/// disk, keyed by (shader IR hash, sorted parameter set, kernel options,
+/// LLVM version, CPU and features). Thread-safe: any number of sessions on
+/// any threads may share one engine; concurrent requests for the same key
+/// compile once.
+class Engine {
+public:
+  explicit Engine(EngineOptions Options = {});
+  ~Engine();
+  Engine(const Engine &) = delete;
+  Engine &operator=(const Engine &) = delete;
+
+  Result<std::shared_ptr<const Specialization>>
+  specialize(const Shader &S, const std::vector<std::string> &Params,
+             const SpecializeOptions &Options = {});
+  Result<std::shared_ptr<const OriginalKernel>>
+  original(const Shader &S, const KernelConfig &Config = {});
+
+  EngineStats stats() const;
+  /// Where disk entries go (empty when the disk cache is off).
+  const std::string &cacheDir() const;
+  /// The whole key of a specialization; stored in its disk entry and
+  /// compared in full on load.
+  static std::string cacheKey(const Shader &S,
+                              const std::vector<std::string> &Params,
+                              const KernelConfig &Config);
+  /// The disk entry's path for a key.
+  std::string cachePath(const std::string &Key) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> P;
+};
+
 /// Scatters a span's colours into an RGB image (three floats per pixel).
 void scatterColours(const PixelSpan &Span, const ColourPlanes &C, int Width,
                     std::vector<float> &RGB);

@@ -48,6 +48,74 @@ Result<Image> shadeOriginal(
     const KernelConfig &Config = {},
     const std::function<void(size_t, const std::string &)> &Progress = {});
 
+struct SessionOptions {
+  KernelConfig Kernel;
+  /// Compile specializations on a background thread; until one is ready,
+  /// the unspecialized shader serves every update.
+  bool Asynchronous = true;
+};
+
+/// What produced the last image update, and how long it took.
+struct FrameStats {
+  /// True when the reader shaded the frame; false when the unspecialized
+  /// shader did (no parameter set selected, or still compiling).
+  bool Specialized = false;
+  bool RanLoader = false;
+  double LoaderSeconds = 0;
+  double ShadeSeconds = 0; ///< the reader's, or the original shader's
+  unsigned BytesPerPixel = 0;
+  size_t Pixels = 0;
+};
+
+/// The paper's driver loop (Figure 4) as an API: load a G-buffer, select an
+/// object, select a parameter set (the loader runs), set values (the reader
+/// runs; a change outside the set re-runs the loader), read the image.
+/// A session is used from one thread; sessions share an Engine.
+class Session {
+public:
+  Session(Engine &E, GBuffer G, std::vector<ObjectShading> Objects,
+          SessionOptions Options = {});
+  ~Session();
+  Session(const Session &) = delete;
+  Session &operator=(const Session &) = delete;
+
+  /// Shades every object with the unspecialized shader.
+  Status renderAll();
+  const Image &image() const;
+  const GBuffer &gbuffer() const;
+  const std::vector<ObjectShading> &objects() const;
+
+  Status selectObject(size_t Index);
+  Status selectObject(const std::string &Name);
+  size_t selectedObject() const;
+  /// The object under pixel (I, J), or -1.
+  int objectAt(int I, int J) const;
+
+  /// Starts specializing the selected object's shader on Params.
+  Status selectParams(const std::vector<std::string> &Params);
+  const std::vector<std::string> &selectedParams() const;
+  /// Blocks until the selected specialization is compiled.
+  Status waitForSpecialization();
+  bool specializationReady() const;
+  /// The current specialization, or null while none is ready.
+  std::shared_ptr<const Specialization> specialization() const;
+
+  /// Sets control parameters of the selected object and reshades it.
+  Status setValues(const std::vector<std::pair<std::string, double>> &Values);
+  Status setValue(const std::string &Param, double Value);
+  /// Restores the selected object's parameters to the values it had when
+  /// the session began (the scene's).
+  Status resetValues();
+  /// Reshades the selected object with its current values.
+  Status reshade();
+
+  const FrameStats &lastFrame() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> P;
+};
+
 } // namespace shaderjit
 
 #endif // SHADERJIT_SESSION_H

@@ -1,13 +1,16 @@
 file(GLOB SHIPPED_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.c)
 set(DIALECT_HEADER ${PROJECT_SOURCE_DIR}/lib/Runtime/include/shaderjit.h)
 set(EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/ShippedShaders.inc)
+# A ;-list would split into several command arguments.
+string(REPLACE ";" "|" SHIPPED_SHADERS_ARG "${SHIPPED_SHADERS}")
 add_custom_command(OUTPUT ${EMBEDDED}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${EMBEDDED} -DHEADER=${DIALECT_HEADER}
-          "-DSHADERS=${SHIPPED_SHADERS}"
+          "-DSHADERS=${SHIPPED_SHADERS_ARG}"
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedSources.cmake
   DEPENDS ${DIALECT_HEADER} ${SHIPPED_SHADERS}
           ${PROJECT_SOURCE_DIR}/cmake/EmbedSources.cmake
-  COMMENT "Embedding the dialect header and shipped shaders")
+  COMMENT "Embedding the dialect header and shipped shaders"
+  VERBATIM)
 
 shaderjit_component(shaderjitFrontend
   Frontend.cpp

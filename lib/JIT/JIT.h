@@ -64,6 +64,8 @@ public:
   /// Addresses of the requested symbols, in request order.
   const std::vector<void *> &symbols() const { return Symbols; }
   const CompileTimings &timings() const { return Timings; }
+  /// The relocatable object the code was linked from (for the disk cache).
+  const std::string &objectCode() const { return Object; }
 
   struct Impl;
   explicit CompiledModule(std::unique_ptr<Impl> I);
@@ -73,6 +75,7 @@ private:
   std::unique_ptr<Impl> P;
   std::vector<void *> Symbols;
   CompileTimings Timings;
+  std::string Object;
 };
 
 class JITEngine {
@@ -80,12 +83,18 @@ public:
   /// The process's engine, created on first use.
   static llvm::Expected<JITEngine &> get();
 
-  /// Optimizes M (O3, host CPU; vector math in fast mode), compiles it and
-  /// returns the addresses of Names. Thread-safe.
+  /// Optimizes M (O3, host CPU; vector math in fast mode), compiles it to an
+  /// object, links that into a JITDylib of its own and returns the
+  /// addresses of Names. Thread-safe.
   llvm::Expected<std::unique_ptr<CompiledModule>>
   compile(std::unique_ptr<llvm::Module> M,
           std::unique_ptr<llvm::LLVMContext> Ctx,
           const std::vector<std::string> &Names, MathMode Mode);
+
+  /// Links a relocatable object produced by compile() (possibly by another
+  /// process with the same target) and returns the addresses of Names.
+  llvm::Expected<std::unique_ptr<CompiledModule>>
+  loadObject(const std::string &Object, const std::vector<std::string> &Names);
 
   /// Runs the O3 pipeline the JIT uses, without compiling (for --emit-llvm).
   void optimize(llvm::Module &M, MathMode Mode);

@@ -9,8 +9,10 @@
 /// 2. Each compile optimizes its module with the O3 pipeline (loop and SLP
 ///    vectorization on; in fast mode with libmvec registered as the vector
 ///    library before the function analyses, and contraction allowed), then
-///    adds it under its own ResourceTracker so that dropping a kernel frees
-///    its code. Symbol names get a per-module suffix so modules never clash.
+///    generates a relocatable object and links it into a JITDylib of its
+///    own (so names never clash and dropping a kernel frees its code). The
+///    object is kept: the disk cache stores it and loadObject links it again
+///    in a later process.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -22,9 +24,11 @@
 #include "llvm/ExecutionEngine/Orc/LLJIT.h"
 #include "llvm/ExecutionEngine/Orc/ThreadSafeModule.h"
 #include "llvm/IR/InstIterator.h"
+#include "llvm/IR/LegacyPassManager.h"
 #include "llvm/IR/Module.h"
 #include "llvm/IR/Operator.h"
 #include "llvm/Passes/PassBuilder.h"
+#include "llvm/Support/MemoryBuffer.h"
 #include "llvm/Support/TargetSelect.h"
 #include "llvm/Target/TargetMachine.h"
 #include "llvm/TargetParser/Host.h"
@@ -89,14 +93,15 @@ struct JITEngine::Impl {
 };
 
 struct CompiledModule::Impl {
-  orc::ResourceTrackerSP Tracker;
+  orc::ExecutionSession *ES = nullptr;
+  orc::JITDylib *Dylib = nullptr;
 };
 
 CompiledModule::CompiledModule(std::unique_ptr<Impl> I) : P(std::move(I)) {}
 
 CompiledModule::~CompiledModule() {
-  if (P && P->Tracker)
-    consumeError(P->Tracker->remove());
+  if (P && P->Dylib)
+    consumeError(P->ES->removeJITDylib(*P->Dylib));
 }
 
 JITEngine::JITEngine(std::unique_ptr<Impl> I) : P(std::move(I)) {}
@@ -124,6 +129,10 @@ Expected<JITEngine &> JITEngine::get() {
       return;
     }
     JTMB->setCodeGenOptLevel(CodeGenOptLevel::Aggressive);
+    // What LLJIT itself uses with JITLink on x86-64: objects we emit
+    // ourselves must match.
+    JTMB->setRelocationModel(Reloc::PIC_);
+    JTMB->setCodeModel(CodeModel::Small);
     // Only explicit fusion: exact mode must not contract a*b+c.
     JTMB->getOptions().AllowFPOpFusion = FPOpFusion::Strict;
     auto I = std::make_unique<Impl>();
@@ -227,14 +236,10 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
 Expected<std::unique_ptr<CompiledModule>>
 JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
                    const std::vector<std::string> &Names, MathMode Mode) {
-  std::string Suffix = ".m" + std::to_string(ModuleCounter++);
-  for (const std::string &N : Names) {
-    Function *F = M->getFunction(N);
-    if (!F)
+  for (const std::string &N : Names)
+    if (!M->getFunction(N))
       return createStringError(inconvertibleErrorCode(),
                                "internal error: no function '" + N + "'");
-    F->setName(N + Suffix);
-  }
   auto T0 = std::chrono::steady_clock::now();
   optimize(*M, Mode);
   // Name the offending symbol up front; linking would fail on it anyway.
@@ -247,28 +252,55 @@ JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
       return createStringError(inconvertibleErrorCode(),
                                "JIT'd code calls '" + F.getName().str() +
                                    "', which is not an allowed host symbol");
-  CompileTimings Timings;
-  Timings.Optimize = secondsSince(T0);
+  double Optimize = secondsSince(T0);
 
   auto T1 = std::chrono::steady_clock::now();
-  auto I = std::make_unique<CompiledModule::Impl>();
-  I->Tracker = P->J->getMainJITDylib().createResourceTracker();
-  if (Error E = P->J->addIRModule(
-          I->Tracker, orc::ThreadSafeModule(std::move(M), std::move(Ctx))))
-    return std::move(E);
-  std::vector<void *> Addrs;
-  for (const std::string &N : Names) {
-    auto Addr = P->J->lookup(P->J->getMainJITDylib(), N + Suffix);
-    if (!Addr) {
-      consumeError(I->Tracker->remove());
-      return Addr.takeError();
-    }
-    Addrs.push_back(Addr->toPtr<void *>());
+  auto TM = P->JTMB.createTargetMachine();
+  if (!TM)
+    return TM.takeError();
+  SmallVector<char, 0> Buffer;
+  {
+    raw_svector_ostream OS(Buffer);
+    legacy::PassManager PM;
+    if ((*TM)->addPassesToEmitFile(PM, OS, nullptr,
+                                   CodeGenFileType::ObjectFile))
+      return createStringError(inconvertibleErrorCode(),
+                               "the target cannot emit objects");
+    PM.run(*M);
   }
-  Timings.Link = secondsSince(T1);
+  M.reset();
+  Ctx.reset();
+  auto CM = loadObject(std::string(Buffer.begin(), Buffer.end()), Names);
+  if (!CM)
+    return CM.takeError();
+  (*CM)->Timings.Optimize = Optimize;
+  (*CM)->Timings.Link = secondsSince(T1);
+  return CM;
+}
+
+Expected<std::unique_ptr<CompiledModule>>
+JITEngine::loadObject(const std::string &Object,
+                      const std::vector<std::string> &Names) {
+  auto T0 = std::chrono::steady_clock::now();
+  auto I = std::make_unique<CompiledModule::Impl>();
+  I->ES = &P->J->getExecutionSession();
+  auto JD = P->J->createJITDylib("<kernels " +
+                                 std::to_string(ModuleCounter++) + ">");
+  if (!JD)
+    return JD.takeError();
+  I->Dylib = &*JD;
   auto CM = std::make_unique<CompiledModule>(std::move(I));
-  CM->Symbols = std::move(Addrs);
-  CM->Timings = Timings;
+  if (Error E = P->J->addObjectFile(
+          *JD, MemoryBuffer::getMemBufferCopy(Object, "<shaderjit kernels>")))
+    return std::move(E);
+  for (const std::string &N : Names) {
+    auto Addr = P->J->lookup(*JD, N);
+    if (!Addr)
+      return Addr.takeError();
+    CM->Symbols.push_back(Addr->toPtr<void *>());
+  }
+  CM->Object = Object;
+  CM->Timings.Link = secondsSince(T0);
   return std::move(CM);
 }
 

@@ -82,10 +82,13 @@ Scene defaultScene() {
   S.Cam.Width = 320;
   S.Cam.Height = 243;
 
-  // The floor takes the Texture shader once it ships.
-  S.Objects.push_back(phongObject("floor", SceneObject::Shape::Plane,
-                                  placement(60, 0, {0, 0, 0}), 0.8, 0.75,
-                                  0.65));
+  SceneObject Floor;
+  Floor.Name = "floor";
+  Floor.Kind = SceneObject::Shape::Plane;
+  Floor.Transform = placement(60, 0, {0, 0, 0});
+  Floor.Shader = "texture";
+  Floor.Params = {{"amplitude", 12.0}}; // Plate 1's; the rest take the defaults
+  S.Objects.push_back(std::move(Floor));
   S.Objects.push_back(phongObject("big_sphere", SceneObject::Shape::Sphere,
                                   placement(1.0, 0, {-1.5, 1.0, -0.6}), 0.85,
                                   0.2, 0.15));

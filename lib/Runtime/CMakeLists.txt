@@ -2,7 +2,8 @@ shaderjit_component(shaderjitRuntime
   Buffers.cpp
   Kernels.cpp
   Specializer.cpp
+  Engine.cpp
   Parallel.cpp)
 target_link_libraries(shaderjitRuntime
   PUBLIC shaderjitJIT shaderjitTransforms shaderjitFrontend shaderjitRender TBB::tbb
-  PRIVATE shaderjit_llvm)
+  PRIVATE shaderjit_llvm nlohmann_json::nlohmann_json)

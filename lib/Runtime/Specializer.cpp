@@ -17,6 +17,7 @@
 #include "Frontend/ShadeABI.h"
 #include "JIT/JIT.h"
 #include "Runtime/KernelRun.h"
+#include "Runtime/SpecializationImpl.h"
 #include "Runtime/Parallel.h"
 #include "Transforms/Passes.h"
 #include "Transforms/SplitShader.h"
@@ -64,38 +65,6 @@ std::string valueName(const Value *V) {
   return OS.str();
 }
 
-class JITSpecialization : public Specialization {
-public:
-  JITSpecialization(std::unique_ptr<CompiledModule> Code, SpecializationInfo I,
-                    bool Double, bool HasLoader)
-      : Code(std::move(Code)), Info(std::move(I)), Double(Double),
-        HasLoader(HasLoader) {}
-
-  const SpecializationInfo &info() const override { return Info; }
-
-  void runLoader(const PixelSpan &Span, const std::vector<double> &Uniforms,
-                 CacheBuffer &Cache) const override {
-    if (!HasLoader)
-      return;
-    KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, nullptr, Double);
-    runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
-                Span.size());
-  }
-
-  void runReader(const PixelSpan &Span, const std::vector<double> &Uniforms,
-                 const CacheBuffer &Cache, ColourPlanes &Out) const override {
-    KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, &Out, Double);
-    runParallel(reinterpret_cast<KernelFn>(Code->symbols().back()), A,
-                Span.size());
-  }
-
-private:
-  std::unique_ptr<CompiledModule> Code;
-  SpecializationInfo Info;
-  bool Double;
-  bool HasLoader;
-};
-
 /// The position in the shader's own file of I: for inlined library code,
 /// the call in the shader.
 std::pair<unsigned, unsigned> shaderLocation(const Instruction &I) {
@@ -115,6 +84,24 @@ std::string printFunction(const Function &F) {
 }
 
 } // namespace
+
+void JITSpecialization::runLoader(const PixelSpan &Span,
+                                  const std::vector<double> &Uniforms,
+                                  CacheBuffer &Cache) const {
+  if (!HasLoader)
+    return;
+  KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, nullptr, Double);
+  runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A, Span.size());
+}
+
+void JITSpecialization::runReader(const PixelSpan &Span,
+                                  const std::vector<double> &Uniforms,
+                                  const CacheBuffer &Cache,
+                                  ColourPlanes &Out) const {
+  KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, &Out, Double);
+  runParallel(reinterpret_cast<KernelFn>(Code->symbols().back()), A,
+              Span.size());
+}
 
 CacheBuffer Specialization::allocateCache(size_t N) const {
   CacheBuffer C;
@@ -200,16 +187,16 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       Info.ReaderIR = printFunction(*Split->Reader);
     }
     unsigned NumPlanes = Split->Layout.Planes.size();
-    buildKernel(*M, *Split->Loader, "sj.loader.kernel", KernelKind::Loader,
+    buildKernel(*M, *Split->Loader, LoaderKernelName, KernelKind::Loader,
                 NumPlanes, KOpts);
-    buildKernel(*M, *Split->Reader, "sj.reader.kernel", KernelKind::Reader,
+    buildKernel(*M, *Split->Reader, ReaderKernelName, KernelKind::Reader,
                 NumPlanes, KOpts);
-    Names = {"sj.loader.kernel", "sj.reader.kernel"};
+    Names = {LoaderKernelName, ReaderKernelName};
   } else {
     Info.Unspecialized = true;
     Info.Reason = toString(Split.takeError());
-    buildKernel(*M, *F, "sj.reader.kernel", KernelKind::Original, 0, KOpts);
-    Names = {"sj.reader.kernel"};
+    buildKernel(*M, *F, ReaderKernelName, KernelKind::Original, 0, KOpts);
+    Names = {ReaderKernelName};
   }
   if (Options.KeepIR) {
     raw_string_ostream OS(Info.Classification);

@@ -1,3 +1,4 @@
 shaderjit_component(shaderjitSession
-  SceneShading.cpp)
+  SceneShading.cpp
+  Session.cpp)
 target_link_libraries(shaderjitSession PUBLIC shaderjitRuntime shaderjitRender)

@@ -1,5 +1,11 @@
 add_executable(shaderjit-tool
-  main.cpp)
+  main.cpp
+  Common.cpp
+  InfoCheck.cpp
+  Render.cpp
+  Specialize.cpp
+  Demo.cpp
+  Verify.cpp)
 set_target_properties(shaderjit-tool PROPERTIES OUTPUT_NAME shaderjit)
 target_link_libraries(shaderjit-tool PRIVATE shaderjit CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS shaderjit-tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,61 @@
+//===- Commands.h - The shaderjit tool's subcommands ------------*- C++ -*-===//
+#ifndef SHADERJIT_TOOL_COMMANDS_H
+#define SHADERJIT_TOOL_COMMANDS_H
+
+#include "shaderjit/Diagnostic.h"
+#include "shaderjit/Scene.h"
+#include "shaderjit/Shader.h"
+
+#include <string>
+#include <vector>
+
+namespace shaderjit {
+namespace tool {
+
+/// Prints the diagnostics and returns exit status 1.
+int fail(const std::vector<Diagnostic> &Diags);
+void printWarnings(const Shader &S);
+std::string formatNumber(double V);
+/// Splits "a,b,c" (and repeated flags) into names.
+std::vector<std::string> splitList(const std::vector<std::string> &Items);
+/// The scene at Path, or the built-in default scene for an empty path.
+Result<Scene> loadSceneOrDefault(const std::string &Path);
+/// Splits text into lines.
+std::vector<std::string> sourceLines(const std::string &Source);
+
+int runInfo(const std::string &Path);
+int runCheck(const std::vector<std::string> &Paths);
+
+struct RenderOptions {
+  std::string ScenePath;
+  std::string Output = "out.png";
+  std::string GBufferPath;
+  int Width = 0, Height = 0;
+  std::vector<std::string> Sets;
+};
+int runRender(const RenderOptions &O);
+
+int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
+                  bool EmitLLVM, bool Explain, bool Fast);
+
+struct DemoOptions {
+  int Width = 0, Height = 0;
+  std::string OutDir = ".";
+  int Values = 5;
+};
+int runDemo(const DemoOptions &O);
+
+struct VerifyOptions {
+  std::string ShaderPath, ScenePath;
+  std::vector<std::string> Params;
+  int Samples = 4;
+  int RandomSets = 0;
+  bool Fast = false;
+  unsigned Seed = 1;
+};
+int runVerify(const VerifyOptions &O);
+
+} // namespace tool
+} // namespace shaderjit
+
+#endif

@@ -1,0 +1,173 @@
+//===- Demo.cpp - shaderjit demo: the paper's experiment on the default scene ===//
+///
+/// \file
+/// For each object of the default scene and each parameter of its shader:
+/// select the parameter (the loader runs), move it through a few values (the
+/// reader runs), check every image against the unspecialized shader's, and
+/// print one line. Then write the paper's Plates 1 and 2: the floor's
+/// amplitude at 12, then 6.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Commands.h"
+
+#include "shaderjit/Engine.h"
+#include "shaderjit/Image.h"
+#include "shaderjit/Session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace shaderjit {
+namespace tool {
+
+namespace {
+
+double median(std::vector<double> V) {
+  if (V.empty())
+    return 0;
+  std::sort(V.begin(), V.end());
+  size_t N = V.size();
+  return N % 2 ? V[N / 2] : 0.5 * (V[N / 2 - 1] + V[N / 2]);
+}
+
+/// Slider positions spread over the parameter's range.
+std::vector<double> sliderValues(const ParamInfo &P, int N) {
+  double Lo = P.HasRange ? P.Min : P.Default - 1;
+  double Hi = P.HasRange ? P.Max : P.Default + 1;
+  std::vector<double> V;
+  for (int K = 0; K < N; ++K) {
+    double X = Lo + (Hi - Lo) * (K + 0.5) / N;
+    V.push_back(P.Type == ParamInfo::Kind::Int ? std::round(X) : X);
+  }
+  return V;
+}
+
+/// Does the session's image hold exactly the original shader's colours on
+/// the span?
+bool matchesOriginal(const Session &S, const PixelSpan &Span,
+                     const ColourPlanes &Want) {
+  const std::vector<float> &RGB = S.image().RGB;
+  for (size_t K = 0; K < Span.size(); ++K) {
+    const float *Px = &RGB[size_t(Span.PixelIndex[K]) * 3];
+    if (std::memcmp(&Px[0], &Want.Rf[K], 4) ||
+        std::memcmp(&Px[1], &Want.Gf[K], 4) ||
+        std::memcmp(&Px[2], &Want.Bf[K], 4))
+      return false;
+  }
+  return true;
+}
+
+} // namespace
+
+int runDemo(const DemoOptions &O) {
+  Scene Sc = defaultScene();
+  auto Shading = prepareShading(Sc);
+  if (!Shading)
+    return fail(Shading.diagnostics());
+  auto G = renderGBuffer(Sc, O.Width, O.Height);
+  if (!G)
+    return fail(G.diagnostics());
+  std::error_code EC;
+  std::filesystem::create_directories(O.OutDir, EC);
+  if (EC)
+    return fail({Diagnostic::error(O.OutDir, "cannot create the output "
+                                             "folder: " + EC.message())});
+
+  Engine E;
+  SessionOptions SO;
+  SO.Asynchronous = false;
+  Session S(E, *G, *Shading, SO);
+  if (Status St = S.renderAll(); !St)
+    return fail(St.diagnostics());
+  printf("shaderjit demo: the default scene at %dx%d, %zu objects\n\n",
+         G->Width, G->Height, Shading->size());
+  printf("%-12s %-10s %9s %9s %9s %8s %6s  %s\n", "object", "parameter",
+         "orig ms", "loader ms", "reader ms", "ratio", "B/px", "verified");
+
+  bool AllVerified = true;
+  for (size_t Obj = 0; Obj < Shading->size(); ++Obj) {
+    const ObjectShading &OS = (*Shading)[Obj];
+    auto Original = E.original(*OS.Program);
+    if (!Original)
+      return fail(Original.diagnostics());
+    for (const ParamInfo &P : OS.Program->params()) {
+      if (Status St = S.selectObject(Obj); !St)
+        return fail(St.diagnostics());
+      if (Status St = S.selectParams({P.Name}); !St)
+        return fail(St.diagnostics());
+      if (Status St = S.waitForSpecialization(); !St)
+        return fail(St.diagnostics());
+      PixelSpan Span = gatherPixels(*G, uint32_t(Obj + 1));
+      std::vector<double> ReaderTimes, OriginalTimes;
+      double LoaderMs = 0;
+      bool Verified = true;
+      for (double V : sliderValues(P, O.Values)) {
+        if (Status St = S.setValue(P.Name, V); !St)
+          return fail(St.diagnostics());
+        const FrameStats &F = S.lastFrame();
+        if (F.RanLoader)
+          LoaderMs = F.LoaderSeconds * 1e3;
+        ReaderTimes.push_back(F.ShadeSeconds * 1e3);
+        Verified &= F.Specialized;
+        std::vector<double> Values = S.objects()[Obj].Params;
+        ColourPlanes Want;
+        auto T0 = std::chrono::steady_clock::now();
+        (*Original)->run(Span, makeUniforms(G->Objects[Obj], Values), Want);
+        OriginalTimes.push_back(
+            std::chrono::duration<double, std::milli>(
+                std::chrono::steady_clock::now() - T0)
+                .count());
+        Verified &= matchesOriginal(S, Span, Want);
+      }
+      if (Status St = S.resetValues(); !St)
+        return fail(St.diagnostics());
+      double Orig = median(OriginalTimes), Reader = median(ReaderTimes);
+      AllVerified &= Verified;
+      printf("%-12s %-10s %9.3f %9.3f %9.3f %7.1fx %6u  %s\n", OS.Name.c_str(),
+             P.Name.c_str(), Orig, LoaderMs, Reader,
+             Reader > 0 ? Orig / Reader : 0.0,
+             S.specialization() ? S.specialization()->info().BytesPerPixel : 0,
+             Verified ? "yes" : "NO");
+    }
+  }
+
+  // The paper's Plates 1 and 2.
+  for (size_t Obj = 0; Obj < Shading->size(); ++Obj) {
+    if ((*Shading)[Obj].Name != "floor" ||
+        (*Shading)[Obj].Program->findParam("amplitude") < 0)
+      continue;
+    S.selectObject(Obj);
+    S.selectParams({"amplitude"});
+    S.waitForSpecialization();
+    int Plate = 1;
+    for (double Amplitude : {12.0, 6.0}) {
+      if (Status St = S.setValue("amplitude", Amplitude); !St)
+        return fail(St.diagnostics());
+      std::string Path =
+          (std::filesystem::path(O.OutDir) / ("plate" + std::to_string(Plate++) + ".png"))
+              .string();
+      if (Status St = writeImage(Path, S.image()); !St)
+        return fail(St.diagnostics());
+      printf("%s %s: floor amplitude %g (reader %.3f ms)\n",
+             Plate == 2 ? "\nwrote" : "wrote", Path.c_str(), Amplitude,
+             S.lastFrame().ShadeSeconds * 1e3);
+    }
+  }
+  EngineStats St = E.stats();
+  printf("\nspecializations: %u compiled, %u from the disk cache (%s), %u "
+         "from memory\n",
+         St.Compiles, St.DiskHits,
+         E.cacheDir().empty() ? "off" : E.cacheDir().c_str(), St.MemoryHits);
+  printf("%s\n", AllVerified ? "every image verified bit for bit against the "
+                               "unspecialized shader"
+                             : "SOME IMAGES DIFFER from the unspecialized shader");
+  return AllVerified ? 0 : 1;
+}
+
+} // namespace tool
+} // namespace shaderjit

@@ -1,0 +1,139 @@
+//===- PassTestUtil.h - Parse IR and run shaderjit's analyses ---*- C++ -*-===//
+///
+/// \file
+/// A GoogleTest fixture shared by the Analysis and Transforms unit tests: it
+/// parses a module from a raw string, finds `@test` and its named values, and
+/// runs shaderjit's analyses through a FunctionAnalysisManager set up as
+/// lib/Runtime/Specializer.cpp does (PassBuilder with
+/// registerShaderjitPasses, the four managers cross-registered).
+///
+//===----------------------------------------------------------------------===//
+#ifndef SHADERJIT_UNITTESTS_PASSTESTUTIL_H
+#define SHADERJIT_UNITTESTS_PASSTESTUTIL_H
+
+#include "Analysis/CachingAnalysis.h"
+#include "Analysis/DependenceAnalysis.h"
+#include "Transforms/Passes.h"
+
+#include "llvm/AsmParser/Parser.h"
+#include "llvm/IR/Function.h"
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/LLVMContext.h"
+#include "llvm/IR/Module.h"
+#include "llvm/IR/Verifier.h"
+#include "llvm/Passes/PassBuilder.h"
+#include "llvm/Support/ErrorHandling.h"
+#include "llvm/Support/SourceMgr.h"
+#include "llvm/Support/raw_ostream.h"
+
+#include "gtest/gtest.h"
+
+#include <memory>
+
+namespace shaderjit {
+namespace unittest {
+
+/// The analysis managers of Specializer.cpp, for one module.
+struct AnalysisManagers {
+  llvm::PassBuilder PB;
+  llvm::LoopAnalysisManager LAM;
+  llvm::FunctionAnalysisManager FAM;
+  llvm::CGSCCAnalysisManager CGAM;
+  llvm::ModuleAnalysisManager MAM;
+
+  /// BeforeDefaults runs on FAM before the default function analyses are
+  /// registered (so that a custom TargetIRAnalysis wins).
+  explicit AnalysisManagers(
+      llvm::function_ref<void(llvm::FunctionAnalysisManager &)> BeforeDefaults =
+          nullptr) {
+    registerShaderjitPasses(PB);
+    if (BeforeDefaults)
+      BeforeDefaults(FAM);
+    PB.registerModuleAnalyses(MAM);
+    PB.registerCGSCCAnalyses(CGAM);
+    PB.registerFunctionAnalyses(FAM);
+    PB.registerLoopAnalyses(LAM);
+    PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+  }
+  ~AnalysisManagers() { clear(); }
+  void clear() {
+    FAM.clear();
+    MAM.clear();
+  }
+};
+
+class PassTest : public ::testing::Test {
+protected:
+  std::unique_ptr<llvm::LLVMContext> Ctx =
+      std::make_unique<llvm::LLVMContext>();
+  std::unique_ptr<llvm::Module> M;
+  llvm::Function *F = nullptr;
+  std::unique_ptr<AnalysisManagers> AM = std::make_unique<AnalysisManagers>();
+
+  ~PassTest() override { AM.reset(); }
+
+  /// Parses IR and returns its @test, or null after reporting a failure.
+  llvm::Function *parse(llvm::StringRef IR) {
+    llvm::SMDiagnostic Err;
+    M = llvm::parseAssemblyString(IR, Err, *Ctx);
+    if (!M) {
+      std::string Msg;
+      llvm::raw_string_ostream OS(Msg);
+      Err.print("test", OS);
+      ADD_FAILURE() << OS.str();
+      return nullptr;
+    }
+    F = M->getFunction("test");
+    if (!F)
+      ADD_FAILURE() << "no @test";
+    return F;
+  }
+
+  /// The instruction named Name in Fn (default @test); aborts if missing.
+  llvm::Instruction *inst(llvm::StringRef Name,
+                          llvm::Function *Fn = nullptr) const {
+    if (llvm::Instruction *I = findInst(Name, Fn ? Fn : F))
+      return I;
+    llvm::report_fatal_error("test IR has no instruction %" + Name);
+  }
+  static llvm::Instruction *findInst(llvm::StringRef Name, llvm::Function *Fn) {
+    for (llvm::Instruction &I : llvm::instructions(*Fn))
+      if (I.getName() == Name)
+        return &I;
+    return nullptr;
+  }
+  llvm::BasicBlock *block(llvm::StringRef Name) const {
+    for (llvm::BasicBlock &BB : *F)
+      if (BB.getName() == Name)
+        return &BB;
+    llvm::report_fatal_error("test IR has no block %" + Name);
+  }
+  llvm::Argument *arg(llvm::StringRef Name) const {
+    for (llvm::Argument &A : F->args())
+      if (A.getName() == Name)
+        return &A;
+    llvm::report_fatal_error("test IR has no argument %" + Name);
+  }
+
+  llvm::FunctionAnalysisManager &fam() { return AM->FAM; }
+  const DependenceInfo &deps() {
+    return fam().getResult<DependenceAnalysis>(*F);
+  }
+  const DependenceInfo &varying() {
+    return fam().getResult<VaryingAnalysis>(*F);
+  }
+  const CachingInfo &caching() { return fam().getResult<CachingAnalysis>(*F); }
+  CacheClass classOf(llvm::StringRef Name) {
+    return caching().classify(inst(Name));
+  }
+  bool isDep(llvm::StringRef Name) { return deps().isDependent(inst(Name)); }
+};
+
+} // namespace unittest
+
+/// Lets GoogleTest print a CacheClass by name.
+inline void PrintTo(CacheClass C, std::ostream *OS) { *OS << cacheClassName(C); }
+
+} // namespace shaderjit
+
+#endif // SHADERJIT_UNITTESTS_PASSTESTUTIL_H
