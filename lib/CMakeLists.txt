@@ -15,7 +15,43 @@ add_subdirectory(JIT)
 add_subdirectory(Runtime)
 add_subdirectory(Session)
 
-add_library(shaderjit INTERFACE)
-target_link_libraries(shaderjit INTERFACE
+# The embeddable library: every component in one shared object whose
+# interface is include/shaderjit alone (no LLVM or clang types).
+set(SHADERJIT_COMPONENTS
   shaderjitSession shaderjitRuntime shaderjitJIT shaderjitTransforms
   shaderjitAnalysis shaderjitFrontend shaderjitRender)
+add_library(shaderjit SHARED ${PROJECT_SOURCE_DIR}/lib/Session/Version.cpp)
+add_library(shaderjit::shaderjit ALIAS shaderjit)
+# Every object of every component goes in; listing the components again
+# afterwards brings their own dependencies (LLVM, clang, Embree, ...).
+set(SHADERJIT_ARCHIVES)
+foreach(C ${SHADERJIT_COMPONENTS})
+  list(APPEND SHADERJIT_ARCHIVES $<TARGET_FILE:${C}>)
+endforeach()
+add_dependencies(shaderjit ${SHADERJIT_COMPONENTS})
+target_link_libraries(shaderjit PRIVATE
+  -Wl,--whole-archive ${SHADERJIT_ARCHIVES} -Wl,--no-whole-archive
+  ${SHADERJIT_COMPONENTS})
+target_include_directories(shaderjit PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(shaderjit PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
+
+include(CMakePackageConfigHelpers)
+install(TARGETS shaderjit EXPORT shaderjitTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/shaderjit
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT shaderjitTargets NAMESPACE shaderjit::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shaderjit)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/shaderjitConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/shaderjitConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shaderjit)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/shaderjitConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/shaderjitConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/shaderjitConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shaderjit)

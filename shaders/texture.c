@@ -3,33 +3,43 @@
  * SIGGRAPH 95), the one on the tiled floor of Plates 1 and 2. The paper
  * gives only its 18 control parameters (Table 1) and their timings; the body
  * is ours, built so that each parameter's dependent code matches the shape of
- * Table 1. It is a solid texture: square marble tiles with grout between
- * them, the tiles and their veins warped by a fractal sum of noise.
+ * Table 1. It is a solid texture: a checkerboard of white and black marble
+ * tiles with grout between them, the grout lines and the veins warped by a
+ * fractal sum of noise.
  *
  * How each control parameter enters:
  *   scale_x, scale_y, scale_z  object space is scaled component-wise into
- *       texture space, p = (x * scale_x, y * scale_y, z * scale_z); one tile
- *       is one unit of p in x and z. Everything textural follows from p.
+ *       texture space, p = (x * scale_x, y * scale_y, z * scale_z); a tile is
+ *       one unit of p in x and z, and the noise is sampled at p. Everything
+ *       textural follows from p. (The default scene's floor is the quad
+ *       [-1, 1] scaled by 60, so 30 makes a tile 2 world units wide.)
  *   flt_terms  the number of terms of the fractal noise sum
- *       sum_k noise(2^k q) / 2^k, k = 0, 1, ... while k < flt_terms (q is p at
- *       the noise's base frequency); a fractional flt_terms weights the last
- *       term by its fractional part. The sum depends on scale_* and flt_terms
- *       only.
- *   amplitude  warps the tile coordinates by amplitude * sum / 64 (in tiles),
- *       so the grout lines wander and the veins swirl; the pattern from the
- *       noise sum onward depends on it.
+ *       sum = sum_k noise(2^k q) / 2^k over k = 0, 1, ... while k < flt_terms
+ *       (q is p moved off the noise lattice); a fractional flt_terms weights
+ *       the last term by its fractional part. The sum depends on scale_* and
+ *       flt_terms only.
+ *   amplitude  scales the sum: the tile coordinates are offset by
+ *       amplitude * sum / 128 tiles (so the grout lines wander) and the
+ *       veins' phase by amplitude * sum / 5 periods (so they swirl). Every
+ *       part of the pattern from the noise sum onward depends on it.
  *   r1  the half-width of the grout, in tiles: a tile's body begins r1 from
  *       its cell's border.
- *   r2  the spacing of the veins, concentric rings about each tile's centre,
- *       in tiles.
- *   blur  the half-width of the smoothstep that softens the grout's edge and
- *       the veins' edges, in tiles and ring periods respectively.
- *   red0 green0 blue0  the colour of a vein (and, darkened, of the grout).
- *   red1 green1 blue1  the colour of the tile between the veins; alternate
- *       tiles swap the two colours' roles (a checkerboard).
+ *   r2  the period of the veins, diagonal bands across each tile: the
+ *       pattern repeats every r2 in fu + fv (fu - fv on black tiles), where
+ *       (fu, fv) is the position in the tile.
+ *   blur  the half-width of the smoothsteps that soften the grout's edge (in
+ *       tiles) and the veins' edges (in vein periods; a vein is 0.05 of a
+ *       period from its centre line).
+ *   red0 green0 blue0  colour 0: the veins of the white tiles and the body
+ *       of the black ones.
+ *   red1 green1 blue1  colour 1: the body of the white tiles and the veins
+ *       of the black ones. The grout is 0.3 * (colour 0 + colour 1).
  *   ambient, kd  ambient and diffuse coefficients, as in Figure 1's Phong.
- *   ks, specular  the coefficient and exponent of a white Blinn highlight.
- * The light is a fixed direction (no light parameters). */
+ *   ks, specular  the coefficient and exponent of a white Blinn highlight,
+ *       added after the diffuse term.
+ * The light is a fixed direction, normalize(-0.5, 1, -1): from behind the
+ * scene, so that the polished floor shows a highlight (there are no light
+ * parameters). */
 
 #pragma shaderjit param scale_x default(30) range(1, 1000)
 #pragma shaderjit param scale_y default(30) range(1, 1000)
@@ -38,7 +48,7 @@
 #pragma shaderjit param r2 default(0.5) range(0.01, 1)
 #pragma shaderjit param ambient default(0.15) range(0, 1)
 #pragma shaderjit param kd default(0.75) range(0, 1)
-#pragma shaderjit param ks default(0.3) range(0, 1)
+#pragma shaderjit param ks default(0.25) range(0, 1)
 #pragma shaderjit param specular default(60) range(1, 200)
 #pragma shaderjit param blur default(0.02) range(0.001, 0.5)
 #pragma shaderjit param amplitude default(12) range(0, 40)

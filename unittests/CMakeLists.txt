@@ -8,7 +8,9 @@ function(shaderjit_unittest name)
     SHADERJIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHADERJIT_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SHADERJIT_TOOL="$<TARGET_FILE:shaderjit-tool>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Tests keep their disk cache in the build tree.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "SHADERJIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
 endfunction()
 
 add_subdirectory(Render)
@@ -18,3 +20,13 @@ add_subdirectory(Transforms)
 add_subdirectory(JIT)
 add_subdirectory(Runtime)
 add_subdirectory(Tool)
+
+# The embedding example of docs/embedding.md, built against the installed
+# package.
+add_test(NAME EmbeddingExample COMMAND ${CMAKE_COMMAND}
+  -DBUILD_DIR=${PROJECT_BINARY_DIR}
+  -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/docs/examples/embed
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/embedding
+  -P ${PROJECT_SOURCE_DIR}/cmake/TestEmbedding.cmake)
+set_tests_properties(EmbeddingExample PROPERTIES
+  ENVIRONMENT "SHADERJIT_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")

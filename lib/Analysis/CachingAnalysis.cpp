@@ -25,13 +25,19 @@
 ///    Only operands of reader-live instructions are cached, so cached values
 ///    are maximal: no subexpression of a cached value is cached unless the
 ///    reader uses it too (the paper's footnote 1).
-/// 4. What remains: uniform instructions are Uniform, the rest of the
+/// 5. A cached value that is one cheap operation (no division) of a single
+///    varying operand and uniforms is recomputed instead when that operand
+///    is cached anyway, or when two or more such values share it: one slot
+///    instead of several, for one operation each (Phong on red caches
+///    kd*diffuse + ambient + ks*specular once, not times green and blue).
+/// 6. What remains: uniform instructions are Uniform, the rest of the
 ///    independent ones Static (loader only).
 ///
 //===----------------------------------------------------------------------===//
 
 #include "Analysis/CachingAnalysis.h"
 
+#include "llvm/ADT/MapVector.h"
 #include "llvm/Analysis/LoopInfo.h"
 #include "llvm/Analysis/ValueTracking.h"
 #include "llvm/IR/CFG.h"
@@ -79,6 +85,9 @@ public:
         Cache(Cache), Remat(Remat) {}
 
   void run();
+  /// Runs the worklist of step 3 to its end.
+  void drain();
+  Instruction *singleVaryingOperand(Instruction *X) const;
 
   DenseMap<const Instruction *, std::pair<BasicBlock *,
                                           SmallVector<Instruction *, 8>>>
@@ -185,10 +194,37 @@ void Classifier::operand(Instruction *X) {
   markBlock(X->getParent()); // The reader loads it where it was defined.
 }
 
-void Classifier::run() {
-  for (Instruction &I : instructions(F))
-    if (isa<ReturnInst>(I))
-      markLive(&I);
+/// A cheap instruction whose only varying operand is another instruction
+/// (the rest uniform or constant): the reader recomputes it from that
+/// operand for the cost of one load.
+Instruction *Classifier::singleVaryingOperand(Instruction *X) const {
+  if (!(isa<BinaryOperator>(X) || isa<UnaryOperator>(X) || isa<CmpInst>(X) ||
+        isa<CastInst>(X) || isa<SelectInst>(X)) ||
+      isa<PossiblyExactOperator>(X) || X->getOpcode() == Instruction::FDiv ||
+      X->getOpcode() == Instruction::FRem)
+    return nullptr;
+  Instruction *Only = nullptr;
+  for (Value *Op : X->operands()) {
+    if (isa<Constant>(Op))
+      continue;
+    if (isa<Argument>(Op)) {
+      if (Varying.isDependent(Op))
+        return nullptr; // a per-pixel input: rule b's business
+      continue;         // a uniform input
+    }
+    auto *OpI = dyn_cast<Instruction>(Op);
+    if (!OpI)
+      return nullptr;
+    if (isUniform(OpI))
+      continue;
+    if (Only || Deps.isDependent(OpI))
+      return nullptr;
+    Only = OpI;
+  }
+  return Only;
+}
+
+void Classifier::drain() {
   while (!Work.empty()) {
     Instruction *I = Work.pop_back_val();
     markBlock(I->getParent());
@@ -201,6 +237,35 @@ void Classifier::run() {
     for (Value *Op : I->operands())
       if (auto *X = dyn_cast<Instruction>(Op))
         operand(X);
+  }
+}
+
+void Classifier::run() {
+  for (Instruction &I : instructions(F))
+    if (isa<ReturnInst>(I))
+      markLive(&I);
+  drain();
+  // Step 5: cache an operand instead of the cheap values derived from it
+  // when that saves slots: it is cached anyway, or several derive from it.
+  bool Changed = true;
+  while (Changed) {
+    Changed = false;
+    MapVector<Instruction *, SmallVector<Instruction *, 4>> ByOperand;
+    for (Instruction *X : Cache)
+      if (Instruction *A = singleVaryingOperand(X))
+        ByOperand[A].push_back(X);
+    for (auto &[A, Xs] : ByOperand) {
+      if (!Cache.contains(A) && (Xs.size() < 2 || cannotCache(A)))
+        continue;
+      for (Instruction *X : Xs) {
+        Cache.remove(X);
+        Speculations.erase(X);
+        Remat[X] = "recomputed from a cached operand";
+        markLive(X);
+      }
+      Changed = true;
+    }
+    drain();
   }
 }
 

@@ -7,5 +7,6 @@ add_executable(shaderjit-tool
   Demo.cpp
   Verify.cpp)
 set_target_properties(shaderjit-tool PROPERTIES OUTPUT_NAME shaderjit)
-target_link_libraries(shaderjit-tool PRIVATE shaderjit CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(shaderjit-tool PRIVATE shaderjit::shaderjit CLI11::CLI11)
+set_target_properties(shaderjit-tool PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS shaderjit-tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

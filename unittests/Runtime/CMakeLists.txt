@@ -1,3 +1,5 @@
 shaderjit_unittest(RuntimeTests
-  BitExactTest.cpp)
+  BitExactTest.cpp
+  EngineTest.cpp
+  SessionTest.cpp)
 target_link_libraries(RuntimeTests PRIVATE shaderjitSession shaderjitRuntime shaderjitRender)

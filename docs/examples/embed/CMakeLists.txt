@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.20)
+project(embed_shaderjit CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(shaderjit REQUIRED)
+add_executable(embed main.cpp)
+target_link_libraries(embed PRIVATE shaderjit::shaderjit)

@@ -1,0 +1,253 @@
+//===- UniformityCrossCheckTest.cpp - DependenceAnalysis vs UniformityInfo ===//
+///
+/// \file
+/// Cross-checks DependenceAnalysis against LLVM's UniformityInfo, which
+/// answers the same question for GPU divergence: seed UniformityInfo with
+/// the "shaderjit.dependent" arguments through a TargetTransformInfo whose
+/// isSourceOfDivergence names exactly them, then
+/// 1. every value (argument or instruction) UniformityInfo marks divergent,
+///    and every block whose terminator it marks divergent, must be dependent
+///    in our analysis (ours may be more conservative, never less);
+/// 2. UniformityInfo must mark something divergent, so the check cannot
+///    pass vacuously.
+/// Run over every shipped shader and each single control parameter, and
+/// over small hand-written functions with loops.
+///
+//===----------------------------------------------------------------------===//
+
+#include "PassTestUtil.h"
+
+#include "Frontend/Frontend.h"
+#include "Frontend/ShadeABI.h"
+#include "shaderjit/Shader.h"
+
+#include "llvm/Analysis/TargetTransformInfo.h"
+#include "llvm/Analysis/TargetTransformInfoImpl.h"
+#include "llvm/Analysis/UniformityAnalysis.h"
+
+using namespace llvm;
+using namespace shaderjit;
+using namespace shaderjit::unittest;
+
+namespace {
+
+/// A target with divergent branches whose only sources of divergence are
+/// the arguments marked "shaderjit.dependent".
+class SeededImpl : public TargetTransformInfoImplCRTPBase<SeededImpl> {
+  using BaseT = TargetTransformInfoImplCRTPBase<SeededImpl>;
+
+public:
+  explicit SeededImpl(const Function &F) : BaseT(F.getParent()->getDataLayout()) {}
+  bool hasBranchDivergence(const Function * = nullptr) const { return true; }
+  bool isSourceOfDivergence(const Value *V) const {
+    const auto *A = dyn_cast<Argument>(V);
+    return A && A->getParent()->getAttributes().hasParamAttr(
+                    A->getArgNo(), shadeabi::DependentAttr);
+  }
+};
+
+struct CrossCheck {
+  unsigned NumDivergent = 0;  ///< Values and terminators UI marks divergent.
+  unsigned NumDependent = 0;  ///< The same for our analysis.
+  std::vector<std::string> Missed; ///< Divergent in UI, independent in ours.
+};
+
+std::string describe(const Value &V) {
+  std::string S;
+  raw_string_ostream OS(S);
+  if (isa<Argument>(V))
+    V.printAsOperand(OS);
+  else
+    V.print(OS);
+  return OS.str();
+}
+
+CrossCheck crossCheck(Function &F) {
+  AnalysisManagers AM([](FunctionAnalysisManager &FAM) {
+    FAM.registerPass([] {
+      return TargetIRAnalysis(
+          [](const Function &F) { return TargetTransformInfo(SeededImpl(F)); });
+    });
+  });
+  const DependenceInfo &Deps = AM.FAM.getResult<DependenceAnalysis>(F);
+  UniformityInfo &UI = AM.FAM.getResult<UniformityInfoAnalysis>(F);
+  CrossCheck R;
+  auto Check = [&](const Value &V, bool Divergent) {
+    R.NumDivergent += Divergent;
+    R.NumDependent += Deps.isDependent(&V);
+    if (Divergent && !Deps.isDependent(&V))
+      R.Missed.push_back(describe(V));
+  };
+  for (const Argument &A : F.args())
+    Check(A, UI.isDivergent(&A));
+  for (const BasicBlock &BB : F)
+    for (const Instruction &I : BB) {
+      if (I.isTerminator())
+        Check(I, UI.hasDivergentTerminator(BB));
+      else
+        Check(I, UI.isDivergent(&I));
+    }
+  return R;
+}
+
+std::string join(const std::vector<std::string> &Lines) {
+  std::string S;
+  for (const std::string &L : Lines)
+    S += L + "\n";
+  return S;
+}
+
+TEST(UniformityCrossCheckTest, ShippedShadersEachSingleParameter) {
+  std::vector<std::string> Names = Shader::shippedNames();
+  ASSERT_FALSE(Names.empty());
+  unsigned NumChecked = 0;
+  for (const std::string &N : Names) {
+    std::optional<std::string> Src = Shader::shippedSource(N);
+    ASSERT_TRUE(Src) << N;
+    auto S = Shader::compileSource(*Src, N + ".c");
+    ASSERT_TRUE(S) << S.message();
+    const std::vector<ParamInfo> &Params = (*S)->params();
+    ASSERT_FALSE(Params.empty()) << N;
+    for (unsigned K = 0; K < Params.size(); ++K) {
+      SCOPED_TRACE(N + " on " + Params[K].Name);
+      LLVMContext Ctx;
+      Expected<std::unique_ptr<Module>> M = loadShaderModule(**S, Ctx);
+      ASSERT_TRUE(bool(M)) << toString(M.takeError());
+      Function *F = (*M)->getFunction(shadeabi::ShadeFunction);
+      ASSERT_TRUE(F);
+      unsigned ArgNo = shadeabi::ArgFirstParam + K;
+      ASSERT_LT(ArgNo, F->arg_size());
+      F->addParamAttr(ArgNo, Attribute::get(Ctx, shadeabi::DependentAttr));
+      CrossCheck R = crossCheck(*F);
+      EXPECT_TRUE(R.Missed.empty())
+          << R.Missed.size() << " values UniformityInfo marks divergent are "
+          << "independent in DependenceAnalysis:\n"
+          << join(R.Missed);
+      // The parameter itself and at least one computation from it.
+      EXPECT_GE(R.NumDivergent, 2u);
+      // Ours may be more conservative, never less.
+      EXPECT_GE(R.NumDependent, R.NumDivergent);
+      EXPECT_FALSE(verifyFunction(*F, &errs()));
+      ++NumChecked;
+    }
+  }
+  EXPECT_GT(NumChecked, 0u);
+}
+
+/// Parses IR and cross-checks @test.
+void checkIR(StringRef IR, unsigned MinDivergent) {
+  LLVMContext Ctx;
+  SMDiagnostic Err;
+  std::unique_ptr<Module> M = parseAssemblyString(IR, Err, Ctx);
+  ASSERT_TRUE(M) << Err.getMessage().str();
+  Function *F = M->getFunction("test");
+  ASSERT_TRUE(F);
+  CrossCheck R = crossCheck(*F);
+  EXPECT_TRUE(R.Missed.empty())
+      << "UniformityInfo marks divergent, DependenceAnalysis does not:\n"
+      << join(R.Missed);
+  EXPECT_GE(R.NumDivergent, MinDivergent);
+  EXPECT_FALSE(verifyFunction(*F, &errs()));
+}
+
+TEST(UniformityCrossCheckTest, BranchesAndJoins) {
+  checkIR(R"(
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %c = fcmp ogt double %p, 0.0
+  br i1 %c, label %region, label %exit
+region:
+  %d = fcmp ogt double %x, 0.0
+  br i1 %d, label %left, label %right
+left:
+  br label %inner
+right:
+  br label %inner
+inner:
+  %A = phi double [ %x, %left ], [ %u, %right ]
+  br label %exit
+exit:
+  %B = phi double [ %A, %inner ], [ 0.0, %entry ]
+  %C = fmul double %B, %x
+  ret double %C
+}
+)",
+          /*MinDivergent=*/4);
+}
+
+TEST(UniformityCrossCheckTest, DivergentLoopWithPlainUseAfterIt) {
+  checkIR(R"(
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %n = fptosi double %p to i32
+  br label %loop
+loop:
+  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
+  %acc = phi double [ %x, %entry ], [ %B, %loop ]
+  %B = fmul double %acc, %x
+  %i1 = add i32 %i, 1
+  %cmp = icmp slt i32 %i1, %n
+  br i1 %cmp, label %loop, label %exit
+exit:
+  %A = fadd double %B, 1.0
+  ret double %A
+}
+)",
+          /*MinDivergent=*/5);
+}
+
+// BUG: see DependenceAnalysisTest.DISABLED_LcssaPhiLeavingDivergentLoop-
+// IsDependent. UniformityInfo marks the LCSSA phi %A (and %C) divergent
+// (temporal divergence); DependenceAnalysis does not.
+TEST(UniformityCrossCheckTest, DISABLED_DivergentLoopLcssaExit) {
+  checkIR(R"(
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %n = fptosi double %p to i32
+  br label %loop
+loop:
+  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
+  %acc = phi double [ %x, %entry ], [ %B, %loop ]
+  %B = fmul double %acc, %x
+  %i1 = add i32 %i, 1
+  %cmp = icmp slt i32 %i1, %n
+  br i1 %cmp, label %loop, label %exit
+exit:
+  %A = phi double [ %B, %loop ]
+  %C = fadd double %A, 1.0
+  ret double %C
+}
+)",
+          /*MinDivergent=*/5);
+}
+
+// BUG: see DependenceAnalysisTest.DISABLED_HeaderPhiSelectedByDependent-
+// BackEdges. UniformityInfo marks the header phi %A divergent (the header
+// is a join of its own divergent branch through two back edges).
+TEST(UniformityCrossCheckTest, DISABLED_HeaderPhiSelectedByBackEdges) {
+  checkIR(R"(
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  br label %header
+header:
+  %i = phi i32 [ 0, %entry ], [ %i1, %a ], [ %i1, %b ]
+  %A = phi double [ 0.0, %entry ], [ 1.0, %a ], [ %x, %b ]
+  %i1 = add i32 %i, 1
+  %fi = sitofp i32 %i to double
+  %c = fcmp olt double %fi, %p
+  br i1 %c, label %a, label %b
+a:
+  br label %header
+b:
+  %e = icmp slt i32 %i1, 4
+  br i1 %e, label %header, label %exit
+exit:
+  %R = phi double [ %A, %b ]
+  %S = fmul double %R, %p
+  ret double %S
+}
+)",
+          /*MinDivergent=*/4);
+}
+
+} // namespace
