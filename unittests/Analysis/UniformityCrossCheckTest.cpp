@@ -97,6 +97,42 @@ std::string join(const std::vector<std::string> &Lines) {
   return S;
 }
 
+/// Cross-checks S's canonical function once per control parameter, with
+/// that parameter alone as P. Returns the number of checks run.
+unsigned checkShader(const Shader &S) {
+  const std::vector<ParamInfo> &Params = S.params();
+  EXPECT_FALSE(Params.empty()) << S.name();
+  unsigned NumChecked = 0;
+  for (unsigned K = 0; K < Params.size(); ++K) {
+    SCOPED_TRACE(S.name() + " on " + Params[K].Name);
+    LLVMContext Ctx;
+    Expected<std::unique_ptr<Module>> M = loadShaderModule(S, Ctx);
+    if (!M) {
+      ADD_FAILURE() << toString(M.takeError());
+      continue;
+    }
+    Function *F = (*M)->getFunction(shadeabi::ShadeFunction);
+    unsigned ArgNo = shadeabi::ArgFirstParam + K;
+    if (!F || ArgNo >= F->arg_size()) {
+      ADD_FAILURE() << "no argument for the parameter";
+      continue;
+    }
+    F->addParamAttr(ArgNo, Attribute::get(Ctx, shadeabi::DependentAttr));
+    CrossCheck R = crossCheck(*F);
+    EXPECT_TRUE(R.Missed.empty())
+        << R.Missed.size() << " values UniformityInfo marks divergent are "
+        << "independent in DependenceAnalysis:\n"
+        << join(R.Missed);
+    // The parameter itself and at least one computation from it.
+    EXPECT_GE(R.NumDivergent, 2u);
+    // Ours may be more conservative, never less.
+    EXPECT_GE(R.NumDependent, R.NumDivergent);
+    EXPECT_FALSE(verifyFunction(*F, &errs()));
+    ++NumChecked;
+  }
+  return NumChecked;
+}
+
 TEST(UniformityCrossCheckTest, ShippedShadersEachSingleParameter) {
   std::vector<std::string> Names = Shader::shippedNames();
   ASSERT_FALSE(Names.empty());
@@ -106,32 +142,49 @@ TEST(UniformityCrossCheckTest, ShippedShadersEachSingleParameter) {
     ASSERT_TRUE(Src) << N;
     auto S = Shader::compileSource(*Src, N + ".c");
     ASSERT_TRUE(S) << S.message();
-    const std::vector<ParamInfo> &Params = (*S)->params();
-    ASSERT_FALSE(Params.empty()) << N;
-    for (unsigned K = 0; K < Params.size(); ++K) {
-      SCOPED_TRACE(N + " on " + Params[K].Name);
-      LLVMContext Ctx;
-      Expected<std::unique_ptr<Module>> M = loadShaderModule(**S, Ctx);
-      ASSERT_TRUE(bool(M)) << toString(M.takeError());
-      Function *F = (*M)->getFunction(shadeabi::ShadeFunction);
-      ASSERT_TRUE(F);
-      unsigned ArgNo = shadeabi::ArgFirstParam + K;
-      ASSERT_LT(ArgNo, F->arg_size());
-      F->addParamAttr(ArgNo, Attribute::get(Ctx, shadeabi::DependentAttr));
-      CrossCheck R = crossCheck(*F);
-      EXPECT_TRUE(R.Missed.empty())
-          << R.Missed.size() << " values UniformityInfo marks divergent are "
-          << "independent in DependenceAnalysis:\n"
-          << join(R.Missed);
-      // The parameter itself and at least one computation from it.
-      EXPECT_GE(R.NumDivergent, 2u);
-      // Ours may be more conservative, never less.
-      EXPECT_GE(R.NumDependent, R.NumDivergent);
-      EXPECT_FALSE(verifyFunction(*F, &errs()));
-      ++NumChecked;
-    }
+    NumChecked += checkShader(**S);
   }
   EXPECT_GT(NumChecked, 0u);
+}
+
+TEST(UniformityCrossCheckTest, ShaderWithParameterBranches) {
+  auto S = Shader::compileSource(
+      "void Branches(int i, int j, Vec e, Vec n, Flt depth, Matrix v,\n"
+      "              Matrix m, Matrix s, PImageStruct dib, double t,\n"
+      "              double g) {\n"
+      "  double a = depth;\n"
+      "  if (t > 0.5)\n"
+      "    a = sqrt(depth) * g;\n"
+      "  else if (n.x > 0)\n"
+      "    a = n.x;\n"
+      "  double b = a > g ? a : g * t;\n"
+      "  SetPixelColor(j, i, vec(a, b, t), dib);\n"
+      "}\n",
+      "branches.c");
+  ASSERT_TRUE(S) << S.message();
+  EXPECT_EQ(checkShader(**S), 2u);
+}
+
+// BUG: see DependenceAnalysisTest.DISABLED_LcssaPhiLeavingDivergentLoop-
+// IsDependent, reached from the dialect: a `while` whose trip count
+// depends on the parameter, canonicalized to LCSSA by the front end. The
+// loop's result leaves through an LCSSA phi that DependenceAnalysis calls
+// independent; UniformityInfo marks it divergent.
+TEST(UniformityCrossCheckTest, DISABLED_ShaderWithParameterBoundedWhile) {
+  auto S = Shader::compileSource(
+      "void Powers(int i, int j, Vec e, Vec n, Flt depth, Matrix v,\n"
+      "            Matrix m, Matrix s, PImageStruct dib, double count) {\n"
+      "  double a = 1;\n"
+      "  double k = 0;\n"
+      "  while (k < count) {\n"
+      "    a = a * depth;\n"
+      "    k = k + 1;\n"
+      "  }\n"
+      "  SetPixelColor(j, i, vec(a, a, a), dib);\n"
+      "}\n",
+      "powers.c");
+  ASSERT_TRUE(S) << S.message();
+  EXPECT_EQ(checkShader(**S), 1u);
 }
 
 /// Parses IR and cross-checks @test.
