@@ -65,14 +65,16 @@ std::string valueName(const Value *V) {
   return OS.str();
 }
 
-/// The position in the shader's own file of I: for inlined library code,
-/// the call in the shader.
-std::pair<unsigned, unsigned> shaderLocation(const Instruction &I) {
+/// The position in the shader's own file of I: inside the shader's helper
+/// functions where it was written; for inlined library code, the call in
+/// the shader.
+std::pair<unsigned, unsigned> shaderLocation(const Instruction &I,
+                                             StringRef ShaderFile) {
   const DILocation *L = I.getDebugLoc().get();
+  while (L && L->getFilename() != ShaderFile)
+    L = L->getInlinedAt();
   if (!L)
     return {0, 0};
-  while (const DILocation *At = L->getInlinedAt())
-    L = At;
   return {L->getLine(), L->getColumn()};
 }
 
@@ -177,7 +179,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
         raw_string_ostream OS(Text);
         V->print(OS);
         Slot.Instructions.push_back(StringRef(OS.str()).trim().str());
-        Slot.Locations.push_back(shaderLocation(*V));
+        Slot.Locations.push_back(shaderLocation(*V, S.fileName()));
       }
       Info.Slots.push_back(std::move(Slot));
     }
@@ -206,7 +208,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   std::set<std::pair<unsigned, unsigned>> Marks;
   for (Instruction &I : instructions(*F))
     if (Deps.isDependent(&I) && !isa<PHINode>(I) && !I.isTerminator())
-      if (auto Loc = shaderLocation(I); Loc.first)
+      if (auto Loc = shaderLocation(I, S.fileName()); Loc.first)
         Marks.insert(Loc);
   Info.DependentMarks.assign(Marks.begin(), Marks.end());
   FAM.clear();

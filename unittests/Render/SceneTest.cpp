@@ -347,9 +347,13 @@ TEST(SceneTest, DefaultSceneIsPlateOne) {
   ASSERT_EQ(S.Objects.size(), 5u);
   EXPECT_EQ(S.Objects[0].Name, "floor");
   EXPECT_EQ(S.Objects[0].Kind, SceneObject::Shape::Plane);
+  EXPECT_EQ(S.Objects[0].Shader, "texture");
+  EXPECT_EQ(S.Objects[0].Params.at("amplitude"), 12); // Plate 1
   bool HasMesh = false;
   std::set<std::string> Names;
-  for (const SceneObject &O : S.Objects) {
+  std::set<std::array<double, 3>> Colours;
+  for (size_t K = 1; K < S.Objects.size(); ++K) {
+    const SceneObject &O = S.Objects[K];
     Names.insert(O.Name);
     EXPECT_EQ(O.Shader, "phong");
     for (const char *P : {"red", "green", "blue", "lx", "ly", "lz"})
@@ -359,14 +363,11 @@ TEST(SceneTest, DefaultSceneIsPlateOne) {
       EXPECT_FALSE(O.Mesh.Normals.empty());
       EXPECT_EQ(O.Mesh.Normals.size(), O.Mesh.Positions.size());
     }
-  }
-  EXPECT_EQ(Names.size(), 5u);
-  EXPECT_TRUE(HasMesh);
-  // Distinct colours for the four Phong objects.
-  std::set<std::array<double, 3>> Colours;
-  for (const SceneObject &O : S.Objects)
     Colours.insert({O.Params.at("red"), O.Params.at("green"), O.Params.at("blue")});
-  EXPECT_EQ(Colours.size(), 5u);
+  }
+  EXPECT_EQ(Names.size(), 4u);
+  EXPECT_TRUE(HasMesh);
+  EXPECT_EQ(Colours.size(), 4u) << "the four Phong objects have distinct colours";
 }
 
 } // namespace

@@ -391,6 +391,37 @@ b:
   EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
+// Latent BUG (lib/Analysis/CachingAnalysis.cpp step 1, unreachable from the
+// dialect, whose only side effect becomes the return value): a side effect
+// is Dynamic ("computed by the cache reader"), but only the return seeds
+// the reader-live set, so a store that feeds no returned value is deleted
+// from the reader, and the loader deletes every dependent instruction:
+// the store runs in neither. Expected: the reader keeps the store (and
+// the branch controlling it); actual: neither has it.
+TEST_F(SplitShaderTest, DISABLED_ReaderKeepsSideEffects) {
+  ASSERT_TRUE(parse(R"(
+@out = global double 0.0
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %c = fcmp ogt double %p, 0.0
+  br i1 %c, label %then, label %join
+then:
+  store double %x, ptr @out
+  br label %join
+join:
+  ret double %x
+}
+)"));
+  ASSERT_EQ(caching().classify(&block("then")->front()), CacheClass::Dynamic);
+  ASSERT_TRUE(split());
+  auto IsStore = [](const Instruction &I) {
+    return isa<StoreInst>(I) && I.getOperand(1)->getName() == "out";
+  };
+  EXPECT_EQ(count(Reader, IsStore), 1u) << str(*Reader);
+  EXPECT_EQ(count(Loader, IsStore), 0u) << str(*Loader);
+  verifyAll();
+}
+
 //===----------------------------------------------------------------------===//
 // Loader then reader against the original, compiled by shaderjit's JIT.
 //===----------------------------------------------------------------------===//
@@ -520,6 +551,75 @@ more:
 exit:
   %S = phi double [ %M, %more ], [ %R, %join ]
   ret double %S
+}
+)",
+                Xs, Ps, /*U=*/0.75);
+}
+
+TEST_F(SplitShaderRunTest, DependentBranchInsideIndependentLoopBitExact) {
+  checkBitExact(R"(
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %X2 = fmul double %x, %x
+  br label %loop
+loop:
+  %i = phi i32 [ 0, %entry ], [ %i1, %latch ]
+  %acc = phi double [ 0.0, %entry ], [ %acc1, %latch ]
+  %fi = sitofp i32 %i to double
+  %t = fmul double %X2, %fi
+  %c = fcmp ogt double %p, %fi
+  br i1 %c, label %then, label %latch
+then:
+  %s = fadd double %X2, %u
+  %s1 = fmul double %s, %t
+  br label %latch
+latch:
+  %v = phi double [ %s1, %then ], [ %t, %loop ]
+  %acc1 = fadd double %acc, %v
+  %i1 = add i32 %i, 1
+  %e = icmp slt i32 %i1, 4
+  br i1 %e, label %loop, label %exit
+exit:
+  %R = phi double [ %acc1, %latch ]
+  ret double %R
+}
+)",
+                Xs, Ps, /*U=*/0.75);
+}
+
+TEST_F(SplitShaderRunTest, NestedRegionsBitExact) {
+  // An independent branch inside a dependent one inside an independent
+  // one, with cached, speculated and rematerialized values.
+  checkBitExact(R"(
+declare double @llvm.sqrt.f64(double)
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %a = fcmp oge double %x, 0.0
+  br i1 %a, label %outer, label %exit
+outer:
+  %O = call double @llvm.sqrt.f64(double %x)
+  %b = fcmp olt double %p, 2.0
+  br i1 %b, label %dep, label %odone
+dep:
+  %d = fcmp ogt double %O, 1.0
+  br i1 %d, label %big, label %small
+big:
+  %G = fmul double %O, %p
+  br label %ddone
+small:
+  %H = fadd double %O, 0.5
+  %H1 = fmul double %H, %H
+  br label %ddone
+ddone:
+  %D = phi double [ %G, %big ], [ %H1, %small ]
+  %D1 = fmul double %D, %p
+  br label %odone
+odone:
+  %E = phi double [ %D1, %ddone ], [ %O, %outer ]
+  br label %exit
+exit:
+  %R = phi double [ %E, %odone ], [ %u, %entry ]
+  ret double %R
 }
 )",
                 Xs, Ps, /*U=*/0.75);
