@@ -81,6 +81,10 @@ struct SpecializationInfo {
   std::vector<std::string> Params;  ///< the parameter set P
   std::vector<CacheSlotInfo> Slots;
   unsigned BytesPerPixel = 0;
+  /// G-buffer bytes per pixel the reader reads (4 per used input among i,
+  /// j, depth and the three normal components): with BytesPerPixel and the
+  /// 12 output bytes, the reader's memory traffic.
+  unsigned ReaderInputBytes = 0;
   /// True when splitting failed and the reader is the unspecialized shader
   /// (always correct, never faster); Reason says why.
   bool Unspecialized = false;

@@ -39,7 +39,7 @@ namespace shaderjit {
 
 namespace {
 
-constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '1'};
+constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '2'};
 
 double secondsSince(std::chrono::steady_clock::time_point T0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
@@ -73,6 +73,7 @@ nlohmann::json toJson(const SpecializationInfo &I, bool HasLoader) {
   return {{"params", I.Params},
           {"slots", Slots},
           {"bytes_per_pixel", I.BytesPerPixel},
+          {"reader_input_bytes", I.ReaderInputBytes},
           {"unspecialized", I.Unspecialized},
           {"reason", I.Reason},
           {"marks", I.DependentMarks},
@@ -97,6 +98,7 @@ bool fromJson(const std::string &Text, SpecializationInfo &I, bool &HasLoader) {
       I.Slots.push_back(std::move(Slot));
     }
     I.BytesPerPixel = J.at("bytes_per_pixel").get<unsigned>();
+    I.ReaderInputBytes = J.at("reader_input_bytes").get<unsigned>();
     I.Unspecialized = J.at("unspecialized").get<bool>();
     I.Reason = J.at("reason").get<std::string>();
     I.DependentMarks =

@@ -188,6 +188,11 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       Info.LoaderIR = printFunction(*Split->Loader);
       Info.ReaderIR = printFunction(*Split->Reader);
     }
+    for (unsigned K : {shadeabi::ArgI, shadeabi::ArgJ, shadeabi::ArgNormal,
+                       shadeabi::ArgNormal + 1, shadeabi::ArgNormal + 2,
+                       shadeabi::ArgDepth})
+      if (!Split->Reader->getArg(K)->use_empty())
+        Info.ReaderInputBytes += 4;
     unsigned NumPlanes = Split->Layout.Planes.size();
     buildKernel(*M, *Split->Loader, LoaderKernelName, KernelKind::Loader,
                 NumPlanes, KOpts);
@@ -197,6 +202,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   } else {
     Info.Unspecialized = true;
     Info.Reason = toString(Split.takeError());
+    Info.ReaderInputBytes = 24;
     buildKernel(*M, *F, ReaderKernelName, KernelKind::Original, 0, KOpts);
     Names = {ReaderKernelName};
   }

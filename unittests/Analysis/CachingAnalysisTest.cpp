@@ -440,6 +440,13 @@ join:
   FunctionPassManager FPM;
   EXPECT_FALSE(
       bool(AM->PB.parsePassPipeline(FPM, "print<shaderjit-caching>")));
+  testing::internal::CaptureStdout();
+  FPM.run(*F, fam());
+  outs().flush();
+  std::string Piped = testing::internal::GetCapturedStdout();
+  EXPECT_NE(Piped.find("Caching for function 'test':"), std::string::npos)
+      << Piped;
+
   std::string Out;
   raw_string_ostream OS(Out);
   CachingAnalysisPrinterPass(OS).run(*F, fam());

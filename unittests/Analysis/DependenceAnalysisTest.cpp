@@ -162,7 +162,8 @@ TEST_F(DependenceAnalysisTest, DependentTripCountMakesLoopDivergent) {
 // branch block itself). Expected: %A dependent; actual: independent, and
 // the caching analysis then caches the one-iteration value the loader
 // computes (see SplitShaderTest.DISABLED_RunsLcssaDivergentLoopBitExact).
-TEST_F(DependenceAnalysisTest, DISABLED_LcssaPhiLeavingDivergentLoopIsDependent) {
+TEST_F(DependenceAnalysisTest,
+       DISABLED_LcssaPhiLeavingDivergentLoopIsDependent) {
   ASSERT_TRUE(parse(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -256,7 +257,8 @@ exit:
 }
 )";
 
-TEST_F(DependenceAnalysisTest, DISABLED_HeaderPhiSelectedByDependentBackEdges) {
+TEST_F(DependenceAnalysisTest,
+       DISABLED_HeaderPhiSelectedByDependentBackEdges) {
   ASSERT_TRUE(parse(BackEdgeJoinIR));
   auto &LI = fam().getResult<LoopAnalysis>(*F);
   EXPECT_TRUE(isDep("A"));
@@ -327,7 +329,8 @@ entry:
 
 TEST_F(DependenceAnalysisTest, ConstantTableLoadDependsOnAddressOnly) {
   ASSERT_TRUE(parse(R"(
-@table = internal constant [4 x double] [double 1.0, double 2.0, double 3.0, double 4.0]
+@table = internal constant [4 x double]
+    [double 1.0, double 2.0, double 3.0, double 4.0]
 @mutable = internal global [4 x double] zeroinitializer
 define double @test(double "shaderjit.dependent" %p, i32 "shaderjit.pixel" %k, double %u) {
 entry:
@@ -472,6 +475,15 @@ join:
   Error E = AM->PB.parsePassPipeline(MPM, "function(print<shaderjit-nope>)");
   EXPECT_TRUE(bool(E));
   consumeError(std::move(E));
+
+  // The registered pass prints to stdout.
+  testing::internal::CaptureStdout();
+  FPM.run(*F, fam());
+  outs().flush();
+  std::string Piped = testing::internal::GetCapturedStdout();
+  EXPECT_NE(Piped.find("Dependence for function 'test' on {%p}"),
+            std::string::npos)
+      << Piped;
 
   std::string Out;
   raw_string_ostream OS(Out);

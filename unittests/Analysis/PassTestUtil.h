@@ -132,7 +132,9 @@ protected:
 } // namespace unittest
 
 /// Lets GoogleTest print a CacheClass by name.
-inline void PrintTo(CacheClass C, std::ostream *OS) { *OS << cacheClassName(C); }
+inline void PrintTo(CacheClass C, std::ostream *OS) {
+  *OS << cacheClassName(C);
+}
 
 } // namespace shaderjit
 

@@ -37,7 +37,8 @@ class SeededImpl : public TargetTransformInfoImplCRTPBase<SeededImpl> {
   using BaseT = TargetTransformInfoImplCRTPBase<SeededImpl>;
 
 public:
-  explicit SeededImpl(const Function &F) : BaseT(F.getParent()->getDataLayout()) {}
+  explicit SeededImpl(const Function &F)
+      : BaseT(F.getParent()->getDataLayout()) {}
   bool hasBranchDivergence(const Function * = nullptr) const { return true; }
   bool isSourceOfDivergence(const Value *V) const {
     const auto *A = dyn_cast<Argument>(V);

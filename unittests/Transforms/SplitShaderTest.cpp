@@ -150,11 +150,13 @@ TEST_F(SplitShaderTest, LoaderHasNoDependentCodeAndStoresExactlyTheCache) {
   const CachingInfo &CI = caching();
   ASSERT_EQ(CI.cacheValues().size(), 4u); // %c, %A, %B1, %S1
   EXPECT_TRUE(Loader->getArg(0)->use_empty()) << "the loader reads %p";
-  EXPECT_EQ(count(Loader, [](const Instruction &I) { return isa<StoreInst>(I); }),
-            CI.cacheValues().size());
+  auto IsStore = [](const Instruction &I) { return isa<StoreInst>(I); };
+  EXPECT_EQ(count(Loader, IsStore), CI.cacheValues().size());
+  // Its only loads read the plane table.
   EXPECT_EQ(count(Loader,
                   [](const Instruction &I) {
-                    return isa<LoadInst>(I) && !I.getName().starts_with("plane");
+                    return isa<LoadInst>(I) &&
+                           !I.getName().starts_with("plane");
                   }),
             0u);
   // The dependent branch on %d became a jump.
@@ -170,8 +172,8 @@ TEST_F(SplitShaderTest, ReaderHasNoStaticCodeAndLoadsTheCache) {
   ASSERT_TRUE(parse(BranchesIR));
   ASSERT_TRUE(split());
   const CachingInfo &CI = caching();
-  EXPECT_EQ(count(Reader, [](const Instruction &I) { return isa<StoreInst>(I); }),
-            0u);
+  auto IsStore = [](const Instruction &I) { return isa<StoreInst>(I); };
+  EXPECT_EQ(count(Reader, IsStore), 0u);
   for (Instruction *V : CI.cacheValues()) {
     EXPECT_FALSE(findInst(V->getName(), Reader)) << V->getName().str();
     EXPECT_TRUE(findInst((V->getName() + ".cached").str(), Reader))
@@ -206,7 +208,8 @@ TEST_F(SplitShaderTest, CachedValueIsLoadedInItsDefiningBlock) {
   EXPECT_EQ(planeIndex(LoadA->getPointerOperand()),
             int(Layout.PlaneOf.lookup(inst("A"))));
   // Exclusive arms: one plane.
-  EXPECT_EQ(Layout.PlaneOf.lookup(inst("A")), Layout.PlaneOf.lookup(inst("B1")));
+  EXPECT_EQ(Layout.PlaneOf.lookup(inst("A")),
+            Layout.PlaneOf.lookup(inst("B1")));
   verifyAll();
 }
 
@@ -356,7 +359,8 @@ b:
   ret double %p
 }
 )"));
-  Expected<SplitResult> R = splitShader(*F, fam(), "test.loader", "test.reader");
+  Expected<SplitResult> R =
+      splitShader(*F, fam(), "test.loader", "test.reader");
   ASSERT_FALSE(bool(R));
   EXPECT_NE(toString(R.takeError()).find("several returns"), std::string::npos);
   EXPECT_FALSE(verifyFunction(*F, &errs()));
@@ -382,7 +386,8 @@ b:
   ret double %p
 }
 )"));
-  Expected<SplitResult> R = splitShader(*F, fam(), "test.loader", "test.reader");
+  Expected<SplitResult> R =
+      splitShader(*F, fam(), "test.loader", "test.reader");
   ASSERT_FALSE(bool(R));
   consumeError(R.takeError());
   EXPECT_FALSE(M->getFunction("test.loader"));
@@ -443,6 +448,7 @@ protected:
     Loader->setLinkage(GlobalValue::ExternalLinkage);
     Reader->setLinkage(GlobalValue::ExternalLinkage);
     CacheLayout L = std::move(Layout);
+    EXPECT_FALSE(L.Planes.empty()) << "nothing cached: a weak test";
     AM->clear();
     F = Loader = Reader = nullptr;
     Expected<JITEngine &> E = JITEngine::get();
