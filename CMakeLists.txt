@@ -21,6 +21,7 @@ include(ShaderjitDependencies)
 include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(tools/shaderjit)
+add_subdirectory(tools/shaderjit-fuzz)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -9,6 +9,7 @@ PACKAGES=(
   libopenimageio-dev
   googletest libgtest-dev
   libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
+  python3-matplotlib
 )
 
 missing=()

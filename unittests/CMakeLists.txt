@@ -20,6 +20,8 @@ add_subdirectory(Transforms)
 add_subdirectory(JIT)
 add_subdirectory(Runtime)
 add_subdirectory(Tool)
+add_subdirectory(Fuzz)
+add_subdirectory(Bench)
 
 # The embedding example of docs/embedding.md, built against the installed
 # package.

@@ -5,7 +5,7 @@
 /// paper's section 3.2; DESIGN.md section 5). A backward walk from the return
 /// finds what the cache reader needs:
 ///
-/// 1. Seeds: the return instruction is reader-live.
+/// 1. Seeds: the return instruction and any side effect are reader-live.
 /// 2. For a reader-live instruction, its block must be reached correctly, so
 ///    every branch controlling the block is reader-live; for a live phi, so
 ///    is the branch ending each incoming block.
@@ -241,8 +241,10 @@ void Classifier::drain() {
 }
 
 void Classifier::run() {
+  // The reader produces the colour and performs every side effect (any
+  // that survives canonicalization is dependent, so the loader has none).
   for (Instruction &I : instructions(F))
-    if (isa<ReturnInst>(I))
+    if (isa<ReturnInst>(I) || (I.mayHaveSideEffects() && !I.isTerminator()))
       markLive(&I);
   drain();
   // Step 5: cache an operand instead of the cheap values derived from it

@@ -3,9 +3,14 @@
 /// \file
 /// For each block B with two or more distinct successors S1..Sn:
 /// 1. IPD(B) from the post-dominator tree (null below the virtual root).
-/// 2. Reach(Si): a walk from Si that neither enters B nor leaves IPD(B).
-/// 3. The region is the union of the Reach sets without IPD(B); a join is a
-///    block in two or more of them.
+/// 2. Walk i from Si records the edges it takes; it neither expands B nor
+///    goes past IPD(B), except that inside a loop a path from IPD(B) back to
+///    B counts: its edge into B belongs to walk i.
+/// 3. The region is every block a walk expands but IPD(B); a join is a
+///    block entered by two or more walks (B itself when two successors lead
+///    back to it on separate back edges). A phi at a join depends on B's
+///    direction unless all its incoming values are one value
+///    (selectsByBranch).
 /// Shaders are small, so the quadratic walk is cheaper than building
 /// control-dependence graphs.
 ///
@@ -14,16 +19,18 @@
 #include "Analysis/ControlRegions.h"
 
 #include "llvm/ADT/SetVector.h"
+#include "llvm/Analysis/LoopInfo.h"
 #include "llvm/Analysis/PostDominators.h"
 #include "llvm/IR/CFG.h"
 #include "llvm/IR/Function.h"
+#include "llvm/IR/Instructions.h"
 
 using namespace llvm;
 
 namespace shaderjit {
 
-ControlRegions::ControlRegions(const Function &F,
-                               const PostDominatorTree &PDT) {
+ControlRegions::ControlRegions(const Function &F, const PostDominatorTree &PDT,
+                               const LoopInfo &LI) {
   for (const BasicBlock &BB : F) {
     SmallSetVector<const BasicBlock *, 4> Succs;
     for (const BasicBlock *S : successors(&BB))
@@ -35,34 +42,77 @@ ControlRegions::ControlRegions(const Function &F,
     if (const DomTreeNode *N = PDT.getNode(&BB))
       if (const DomTreeNode *Idom = N->getIDom())
         R.IPD = Idom->getBlock();
-    DenseMap<const BasicBlock *, unsigned> ReachCount;
-    for (const BasicBlock *S : Succs) {
-      SmallPtrSet<const BasicBlock *, 16> Seen;
-      SmallVector<const BasicBlock *, 16> Work = {S};
+    const Loop *BranchLoop = LI.getLoopFor(&BB);
+    // Edges P -> X traversed by each successor's walk.
+    DenseMap<const BasicBlock *, SmallVector<std::pair<const BasicBlock *, unsigned>, 4>>
+        Edges;
+    auto Record = [&](const BasicBlock *X, const BasicBlock *P, unsigned K) {
+      auto &E = Edges[X];
+      if (!llvm::is_contained(E, std::make_pair(P, K)))
+        E.push_back({P, K});
+    };
+    for (unsigned K = 0; K < Succs.size(); ++K) {
+      SmallPtrSet<const BasicBlock *, 16> Expanded;
+      SmallVector<std::pair<const BasicBlock *, const BasicBlock *>, 16> Work = {
+          {&BB, Succs[K]}};
       while (!Work.empty()) {
-        const BasicBlock *X = Work.pop_back_val();
-        if (X == &BB || !Seen.insert(X).second)
+        auto [P, X] = Work.pop_back_val();
+        Record(X, P, K);
+        if (X == &BB || !Expanded.insert(X).second)
           continue;
-        if (X == R.IPD)
+        if (X == R.IPD) {
+          // Around a loop, a path through the post-dominator may come back
+          // to B: its edge into B belongs to this walk.
+          if (BranchLoop && BranchLoop->contains(X)) {
+            SmallPtrSet<const BasicBlock *, 16> Seen = {X};
+            SmallVector<const BasicBlock *, 16> Inner = {X};
+            while (!Inner.empty()) {
+              const BasicBlock *Y = Inner.pop_back_val();
+              for (const BasicBlock *Z : successors(Y)) {
+                if (Z == &BB)
+                  Record(&BB, Y, K);
+                else if (BranchLoop->contains(Z) && Seen.insert(Z).second)
+                  Inner.push_back(Z);
+              }
+            }
+          }
           continue;
+        }
+        R.Blocks.insert(X);
         for (const BasicBlock *Y : successors(X))
-          Work.push_back(Y);
-      }
-      for (const BasicBlock *X : Seen) {
-        ++ReachCount[X];
-        if (X != R.IPD)
-          R.Blocks.insert(X);
+          Work.push_back({X, Y});
       }
     }
-    for (auto &[X, Count] : ReachCount)
-      if (Count >= 2)
+    for (auto &[X, E] : Edges) {
+      SmallSetVector<unsigned, 4> Walks;
+      for (auto &[P, K] : E)
+        Walks.insert(K);
+      if (Walks.size() >= 2) {
         R.Joins.insert(X);
+        R.JoinEdges[X] = E;
+      }
+    }
     for (const BasicBlock *X : R.Blocks)
       Controllers[X].push_back(&BB);
     for (const BasicBlock *X : R.Joins)
       Joins[X].push_back(&BB);
     Regions[&BB] = std::move(R);
   }
+}
+
+bool ControlRegions::selectsByBranch(const PHINode &Phi,
+                                     const BranchRegion &R) {
+  // As LLVM's UniformityInfo does: only a phi whose incoming values are all
+  // the same value is immune to the branch. (Comparing only the edges of
+  // different walks would be more precise for loop headers, whose entry
+  // edge no walk takes, but then UniformityInfo could no longer serve as an
+  // independent check.)
+  if (!R.Joins.contains(Phi.getParent()))
+    return false;
+  for (const Value *V : Phi.incoming_values())
+    if (V != Phi.getIncomingValue(0))
+      return true;
+  return false;
 }
 
 const BranchRegion *

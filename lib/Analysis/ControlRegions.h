@@ -6,7 +6,8 @@
 /// successors without passing IPD(B) or B itself) and the joins where its
 /// paths meet (blocks reached from two different successors, IPD(B)
 /// included). A value's phi at such a join selects by B's direction; a block
-/// in the region runs or not by B's direction.
+/// in the region runs or not by B's direction. B is its own join when two of
+/// its successors lead back to it around a loop.
 ///
 //===----------------------------------------------------------------------===//
 #ifndef SHADERJIT_ANALYSIS_CONTROLREGIONS_H
@@ -19,6 +20,8 @@
 namespace llvm {
 class BasicBlock;
 class Function;
+class LoopInfo;
+class PHINode;
 class PostDominatorTree;
 } // namespace llvm
 
@@ -31,11 +34,20 @@ struct BranchRegion {
   const llvm::BasicBlock *IPD = nullptr;
   llvm::SmallPtrSet<const llvm::BasicBlock *, 16> Blocks;
   llvm::SmallPtrSet<const llvm::BasicBlock *, 8> Joins;
+  /// For each join, the edges into it with the successor walk that took each.
+  llvm::DenseMap<const llvm::BasicBlock *,
+                 llvm::SmallVector<std::pair<const llvm::BasicBlock *, unsigned>, 4>>
+      JoinEdges;
 };
 
 class ControlRegions {
 public:
-  ControlRegions(const llvm::Function &F, const llvm::PostDominatorTree &PDT);
+  ControlRegions(const llvm::Function &F, const llvm::PostDominatorTree &PDT,
+                 const llvm::LoopInfo &LI);
+
+  /// Does Phi, in a join of R, select by R's branch (its incoming values
+  /// are not all one value)?
+  static bool selectsByBranch(const llvm::PHINode &Phi, const BranchRegion &R);
 
   /// The region of the branch ending BranchBlock, or null for a block with
   /// fewer than two distinct successors.

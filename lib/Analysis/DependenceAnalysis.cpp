@@ -9,11 +9,13 @@
 ///    address when it reads a constant global (the noise table) and is
 ///    dependent otherwise; any other call or memory write is dependent.
 /// 2. Sync at joins: a phi is dependent if its block is a join of a branch
-///    whose condition is dependent (ControlRegions), because which incoming
-///    value it takes depends on P even when every incoming value does not.
+///    whose condition is dependent and its incoming values are not all one
+///    value (ControlRegions): which value it takes depends on P even when
+///    no incoming value does.
 /// 3. Divergent loops: a loop is divergent if one of its exiting branches is
-///    dependent, or an exiting block lies in the region of a dependent
-///    branch inside the loop. A use outside a divergent loop of a value
+///    dependent, an exiting block lies in the region of a dependent branch
+///    inside the loop, or a dependent branch inside the loop can lead back
+///    to the header without passing an exit. A use outside a divergent loop of a value
 ///    defined in it is dependent (the value depends on how many iterations
 ///    ran).
 /// 4. Blocks in the region of a dependent branch, and the blocks of
@@ -30,6 +32,7 @@
 #include "llvm/Analysis/LoopInfo.h"
 #include "llvm/Analysis/PostDominators.h"
 #include "llvm/Analysis/ValueTracking.h"
+#include "llvm/IR/CFG.h"
 #include "llvm/IR/Constants.h"
 #include "llvm/IR/Function.h"
 #include "llvm/IR/GlobalVariable.h"
@@ -59,6 +62,24 @@ bool isPureOfOperands(const Instruction &I) {
   return !I.mayReadOrWriteMemory() && !I.mayHaveSideEffects();
 }
 
+/// Is there a path from a successor of B back to L's header, inside L, that
+/// does not pass X?
+bool reachesHeaderAvoiding(const BasicBlock *B, const BasicBlock *X,
+                           const Loop &L) {
+  SmallPtrSet<const BasicBlock *, 16> Seen;
+  SmallVector<const BasicBlock *, 16> Work(succ_begin(B), succ_end(B));
+  while (!Work.empty()) {
+    const BasicBlock *Y = Work.pop_back_val();
+    if (Y == X || !L.contains(Y) || !Seen.insert(Y).second)
+      continue;
+    if (Y == L.getHeader())
+      return true;
+    for (const BasicBlock *Z : successors(Y))
+      Work.push_back(Z);
+  }
+  return false;
+}
+
 } // namespace
 
 DependenceInfo computeDependence(Function &F,
@@ -66,7 +87,7 @@ DependenceInfo computeDependence(Function &F,
                                  const PostDominatorTree &PDT,
                                  const LoopInfo &LI) {
   DependenceInfo DI;
-  DI.Regions = std::make_shared<ControlRegions>(F, PDT);
+  DI.Regions = std::make_shared<ControlRegions>(F, PDT, LI);
   const ControlRegions &CR = *DI.Regions;
   for (Argument &A : F.args())
     if (IsSeed(A))
@@ -100,6 +121,16 @@ DependenceInfo computeDependence(Function &F,
           if (L->contains(C) && IsDependentBranch(C))
             Divergent = true;
       }
+      // An iteration may go round without passing an exit, by a dependent
+      // branch's direction: then whether the loop leaves there depends on
+      // P even if the exit post-dominates the branch.
+      for (const BasicBlock *B : L->blocks()) {
+        if (Divergent || !IsDependentBranch(B))
+          continue;
+        for (const BasicBlock *X : Exiting)
+          if (X != L->getHeader() && reachesHeaderAvoiding(B, X, *L))
+            Divergent = true;
+      }
       if (!Divergent)
         continue;
       DI.DivergentLoops.insert(L);
@@ -120,21 +151,21 @@ DependenceInfo computeDependence(Function &F,
           Dep = true;
         else if (const auto *Def = dyn_cast<Instruction>(U.get())) {
           // A value leaving a divergent loop.
+          // The user's own block decides: an LCSSA exit phi is outside the
+          // loop although its incoming block is inside.
           for (const Loop *L = LI.getLoopFor(Def->getParent()); L;
                L = L->getParentLoop()) {
-            const BasicBlock *UseBB = I.getParent();
-            if (const auto *Phi = dyn_cast<PHINode>(&I))
-              UseBB = Phi->getIncomingBlock(U);
-            if (DI.DivergentLoops.contains(L) && !L->contains(UseBB)) {
+            if (DI.DivergentLoops.contains(L) && !L->contains(I.getParent())) {
               Dep = true;
               break;
             }
           }
         }
       }
-      if (!Dep && isa<PHINode>(I))
+      if (auto *Phi = dyn_cast<PHINode>(&I); Phi && !Dep)
         for (const BasicBlock *B : CR.joinsOf(I.getParent()))
-          if (IsDependentBranch(B))
+          if (IsDependentBranch(B) &&
+              ControlRegions::selectsByBranch(*Phi, *CR.regionOf(B)))
             Dep = true;
       if (Dep) {
         DI.Dependent.insert(&I);

@@ -184,6 +184,21 @@ Error verify(Function &F, StringRef What) {
   return Error::success();
 }
 
+/// Erases a half-built clone unless released: a failed split leaves F's
+/// module as it found it.
+struct CloneGuard {
+  Function *NF;
+  ~CloneGuard() {
+    if (NF)
+      NF->eraseFromParent();
+  }
+  Function *release() {
+    Function *R = NF;
+    NF = nullptr;
+    return R;
+  }
+};
+
 Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
                                  const CacheLayout &Layout,
                                  const PostDominatorTree &PDT,
@@ -191,6 +206,7 @@ Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
   const DependenceInfo &Deps = CI.dependence();
   Clone C;
   cloneWithPlanes(F, Name, C);
+  CloneGuard Guard{C.NF};
   IRBuilder<> B(F.getContext());
   for (Instruction *V : CI.cacheValues()) {
     unsigned Plane = Layout.PlaneOf.lookup(V);
@@ -202,9 +218,9 @@ Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
       ValueToValueMapTy Spec;
       for (Instruction *I : CI.speculationChain(V)) {
         Instruction *Copy = C.get(I)->clone();
-        Copy->setName(I->getName() + ".spec");
-        RemapInstruction(Copy, Spec, RF_IgnoreMissingLocals | RF_NoModuleLevelChanges);
-        B.Insert(Copy);
+        RemapInstruction(Copy, Spec,
+                         RF_IgnoreMissingLocals | RF_NoModuleLevelChanges);
+        B.Insert(Copy, I->getName() + ".spec");
         Spec[C.get(I)] = Copy;
       }
       Stored = Spec[C.get(V)];
@@ -247,7 +263,7 @@ Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
   if (Error E = verify(*C.NF, "cache loader"))
     return std::move(E);
   (void)PDT;
-  return C.NF;
+  return Guard.release();
 }
 
 Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
@@ -256,6 +272,7 @@ Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
   const DependenceInfo &Deps = CI.dependence();
   Clone C;
   cloneWithPlanes(F, Name, C);
+  CloneGuard Guard{C.NF};
   IRBuilder<> B(F.getContext());
   for (Instruction *V : CI.cacheValues()) {
     Instruction *VC = C.get(V);
@@ -295,7 +312,7 @@ Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
   cleanUp(*C.NF);
   if (Error E = verify(*C.NF, "cache reader"))
     return std::move(E);
-  return C.NF;
+  return Guard.release();
 }
 
 } // namespace

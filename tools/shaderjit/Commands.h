@@ -55,6 +55,24 @@ struct VerifyOptions {
 };
 int runVerify(const VerifyOptions &O);
 
+struct BenchOptions {
+  int Width = 0, Height = 0; ///< 0: the paper's 320x243, then 1920x1080
+  int Runs = 11;
+  std::string OutDir = "bench/results";
+  bool Quick = false;
+};
+int runBench(const BenchOptions &O);
+
+struct ServeOptions {
+  std::string ScenePath;
+  std::string Host = "127.0.0.1";
+  int Port = 8080; ///< 0: any free port
+  int Width = 0, Height = 0; ///< 0: the scene camera's
+  std::string ShadersDir; ///< shader files the page may open
+  int MaxSessions = 4;
+};
+int runServe(const ServeOptions &O);
+
 } // namespace tool
 } // namespace shaderjit
 

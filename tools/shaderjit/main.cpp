@@ -105,6 +105,52 @@ int main(int Argc, char **Argv) {
       ->capture_default_str();
   Verify->add_option("--seed", V.Seed, "Random seed")->capture_default_str();
 
+  BenchOptions B;
+  auto *Bench = App.add_subcommand(
+      "bench", "The paper's Table 1 and Figures 7-8: time original, loader "
+               "and reader for every parameter of Phong and Texture");
+  auto *BenchW = Bench->add_option("--width", B.Width,
+                                   "One image size only (default: 320x243 "
+                                   "and 1920x1080)")
+                     ->check(CLI::PositiveNumber);
+  auto *BenchH = Bench->add_option("--height", B.Height, "With --width")
+                     ->check(CLI::PositiveNumber);
+  BenchW->needs(BenchH);
+  BenchH->needs(BenchW);
+  Bench->add_option("--runs", B.Runs, "Timed runs per kernel (median)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  Bench->add_option("--out", B.OutDir, "Where to write the results")
+      ->capture_default_str();
+  Bench->add_flag("--quick", B.Quick,
+                  "One image size, fewer latency samples (a smoke test)");
+
+  ServeOptions SV;
+  auto *Serve = App.add_subcommand(
+      "serve", "Serve the interactive viewer (the paper's driver loop) as a "
+               "web page; open the printed URL");
+  Serve->add_option("scene", SV.ScenePath,
+                    "Scene file (JSON); the built-in default scene if omitted");
+  Serve->add_option("--port", SV.Port, "Port to listen on (0: any free one)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  Serve->add_option("--host", SV.Host,
+                    "Address to listen on (the loopback unless you say so)")
+      ->capture_default_str();
+  Serve->add_option("--width", SV.Width, "Image width (default: the scene's)")
+      ->check(CLI::Range(1, 4096));
+  Serve->add_option("--height", SV.Height,
+                    "Image height (default: the scene's)")
+      ->check(CLI::Range(1, 4096));
+  Serve->add_option("--shaders", SV.ShadersDir,
+                    "Folder of shader files the page may open (default: the "
+                    "scene's folder)");
+  Serve->add_option("--max-sessions", SV.MaxSessions,
+                    "Sessions (tabs) kept at once; the least recently used "
+                    "goes first")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+
   try {
     App.parse(Argc, Argv);
   } catch (const CLI::ParseError &E) {
@@ -122,6 +168,10 @@ int main(int Argc, char **Argv) {
     return runSpecialize(SpecPath, SpecParams, EmitLLVM, Explain, Fast);
   if (*Demo)
     return runDemo(D);
+  if (*Bench)
+    return runBench(B);
+  if (*Serve)
+    return runServe(SV);
   if (*Verify) {
     V.Fast = Mode == "fast";
     return runVerify(V);

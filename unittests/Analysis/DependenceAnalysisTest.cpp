@@ -153,17 +153,17 @@ TEST_F(DependenceAnalysisTest, DependentTripCountMakesLoopDivergent) {
   EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
-// BUG (lib/Analysis/DependenceAnalysis.cpp, rule 3): the same loop in LCSSA
+// Regression (was a bug in lib/Analysis/DependenceAnalysis.cpp, rule 3): the same loop in LCSSA
 // form, as canonical modules are (Canonicalize.cpp runs LCSSAPass). The
 // value leaves the loop through `%A = phi [ %B, %loop ]` in %exit; for a
 // phi operand the code tests the *incoming block* (%loop), which is inside
 // the loop, so the exit phi is never "a use outside the loop" and %A stays
 // independent. %exit is not a join either (ControlRegions never counts the
-// branch block itself). Expected: %A dependent; actual: independent, and
+// branch block itself). Expected: %A dependent; before the fix: independent, and
 // the caching analysis then caches the one-iteration value the loader
-// computes (see SplitShaderTest.DISABLED_RunsLcssaDivergentLoopBitExact).
+// computes (see SplitShaderTest.RunsLcssaDivergentLoopBitExact).
 TEST_F(DependenceAnalysisTest,
-       DISABLED_LcssaPhiLeavingDivergentLoopIsDependent) {
+       LcssaPhiLeavingDivergentLoopIsDependent) {
   ASSERT_TRUE(parse(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -218,22 +218,25 @@ exit:
   for (StringRef BB : {"header", "a", "b"})
     EXPECT_TRUE(deps().isControlled(block(BB))) << BB.str();
   EXPECT_FALSE(deps().isControlled(block("exit")));
-  EXPECT_FALSE(isDep("e"));
-  EXPECT_FALSE(isDep("i1"));
+  // The header is a join of its own dependent branch (both arms come back
+  // to it), and, as in LLVM's UniformityInfo, a phi there whose incoming
+  // values are not all one value is dependent: the counter too.
+  EXPECT_TRUE(isDep("i1"));
+  EXPECT_TRUE(isDep("e"));
   EXPECT_TRUE(isDep("A"));
   EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
-// BUG (lib/Analysis/ControlRegions.cpp step 2, used by DependenceAnalysis
+// Regression (was a bug in lib/Analysis/ControlRegions.cpp step 2, used by DependenceAnalysis
 // rules 2 and 3): the dependent branch ends the loop header %A lives in, and
 // its two arms come back to the header on different back edges. The walk of
 // step 2 never enters the branch block, so the header is not a join and %A
 // (1.0 after %a, %x after %b) is not sync-dependent; and the exiting block
 // %b is the branch's IPD, so not in its region, and the loop is not
 // divergent although its trip count depends on %p. Expected: %A, %R
-// dependent, loop divergent; actual: all independent, %R is cached, and the
+// dependent, loop divergent; before the fix: all independent, %R is cached, and the
 // loader (which jumps from %header straight to %b) caches a wrong value (see
-// SplitShaderTest.DISABLED_RunsBackEdgeSelectedHeaderPhiBitExact).
+// SplitShaderTest.RunsBackEdgeSelectedHeaderPhiBitExact).
 const char *BackEdgeJoinIR = R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -258,7 +261,7 @@ exit:
 )";
 
 TEST_F(DependenceAnalysisTest,
-       DISABLED_HeaderPhiSelectedByDependentBackEdges) {
+       HeaderPhiSelectedByDependentBackEdges) {
   ASSERT_TRUE(parse(BackEdgeJoinIR));
   auto &LI = fam().getResult<LoopAnalysis>(*F);
   EXPECT_TRUE(isDep("A"));

@@ -166,12 +166,12 @@ TEST(UniformityCrossCheckTest, ShaderWithParameterBranches) {
   EXPECT_EQ(checkShader(**S), 2u);
 }
 
-// BUG: see DependenceAnalysisTest.DISABLED_LcssaPhiLeavingDivergentLoop-
+// Regression, see DependenceAnalysisTest.LcssaPhiLeavingDivergentLoop-
 // IsDependent, reached from the dialect: a `while` whose trip count
 // depends on the parameter, canonicalized to LCSSA by the front end. The
 // loop's result leaves through an LCSSA phi that DependenceAnalysis calls
 // independent; UniformityInfo marks it divergent.
-TEST(UniformityCrossCheckTest, DISABLED_ShaderWithParameterBoundedWhile) {
+TEST(UniformityCrossCheckTest, ShaderWithParameterBoundedWhile) {
   auto S = Shader::compileSource(
       "void Powers(int i, int j, Vec e, Vec n, Flt depth, Matrix v,\n"
       "            Matrix m, Matrix s, PImageStruct dib, double count) {\n"
@@ -250,10 +250,10 @@ exit:
           /*MinDivergent=*/5);
 }
 
-// BUG: see DependenceAnalysisTest.DISABLED_LcssaPhiLeavingDivergentLoop-
+// Regression, see DependenceAnalysisTest.LcssaPhiLeavingDivergentLoop-
 // IsDependent. UniformityInfo marks the LCSSA phi %A (and %C) divergent
 // (temporal divergence); DependenceAnalysis does not.
-TEST(UniformityCrossCheckTest, DISABLED_DivergentLoopLcssaExit) {
+TEST(UniformityCrossCheckTest, DivergentLoopLcssaExit) {
   checkIR(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -275,10 +275,10 @@ exit:
           /*MinDivergent=*/5);
 }
 
-// BUG: see DependenceAnalysisTest.DISABLED_HeaderPhiSelectedByDependent-
+// Regression, see DependenceAnalysisTest.HeaderPhiSelectedByDependent-
 // BackEdges. UniformityInfo marks the header phi %A divergent (the header
 // is a join of its own divergent branch through two back edges).
-TEST(UniformityCrossCheckTest, DISABLED_HeaderPhiSelectedByBackEdges) {
+TEST(UniformityCrossCheckTest, HeaderPhiSelectedByBackEdges) {
   checkIR(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:

@@ -70,7 +70,7 @@ TEST(EngineTest, DiskCacheServesAnotherEngine) {
   ASSERT_TRUE(Sp) << Sp.message();
   EXPECT_EQ(B.stats().DiskHits, 1u);
   EXPECT_EQ(B.stats().Compiles, 0u);
-  EXPECT_EQ((*Sp)->info().BytesPerPixel, 17u);
+  EXPECT_EQ((*Sp)->info().BytesPerPixel, 16u);
   EXPECT_EQ(runSpecular(**Sp, 42), Want);
 }
 

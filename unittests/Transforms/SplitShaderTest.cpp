@@ -266,13 +266,13 @@ TEST_F(SplitShaderTest, SpeculatedValueIsStoredAtItsAnchor) {
   verifyAll();
 }
 
-// BUG (lib/Transforms/SplitShader.cpp, buildLoader step 2): the clones of
+// Regression (was a bug in lib/Transforms/SplitShader.cpp, buildLoader step 2): the clones of
 // a speculation chain are named "<name>.spec" with setName and then
 // inserted with IRBuilder::Insert(Copy), whose default Name "" renames them
 // back to nothing: the loader shows %7, %8 instead of %S.spec, %S1.spec.
 // Fix: B.Insert(Copy, I->getName() + ".spec"). Cosmetic (IR dumps,
 // --explain), not a correctness problem.
-TEST_F(SplitShaderTest, DISABLED_SpeculatedClonesKeepTheirNames) {
+TEST_F(SplitShaderTest, SpeculatedClonesKeepTheirNames) {
   ASSERT_TRUE(parse(BranchesIR));
   ASSERT_TRUE(split());
   EXPECT_TRUE(findInst("S.spec", Loader)) << str(*Loader);
@@ -366,14 +366,14 @@ b:
   EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
-// BUG (lib/Transforms/SplitShader.cpp, buildLoader/buildReader): on an error
+// Regression (was a bug in lib/Transforms/SplitShader.cpp, buildLoader/buildReader): on an error
 // the half-built clone stays in F's module. splitShader erases the loader
 // when the reader fails, but neither builder erases its own clone when it
 // fails (several returns, a skipped-region phi, or a failed verification;
 // in the last case the module the specializer then compiles holds a
 // function that does not verify). Expected: no @test.loader or
-// @test.reader after a failed split; actual: @test.loader remains.
-TEST_F(SplitShaderTest, DISABLED_FailedSplitLeavesNoFunctionsBehind) {
+// @test.reader after a failed split; before the fix: @test.loader remains.
+TEST_F(SplitShaderTest, FailedSplitLeavesNoFunctionsBehind) {
   ASSERT_TRUE(parse(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -402,8 +402,8 @@ b:
 // the reader-live set, so a store that feeds no returned value is deleted
 // from the reader, and the loader deletes every dependent instruction:
 // the store runs in neither. Expected: the reader keeps the store (and
-// the branch controlling it); actual: neither has it.
-TEST_F(SplitShaderTest, DISABLED_ReaderKeepsSideEffects) {
+// the branch controlling it); before the fix: neither has it.
+TEST_F(SplitShaderTest, ReaderKeepsSideEffects) {
   ASSERT_TRUE(parse(R"(
 @out = global double 0.0
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
@@ -441,14 +441,15 @@ protected:
   /// %p, that the reader after the loader gives the original's result with
   /// P1 on every pixel X, bit for bit.
   void checkBitExact(StringRef IR, ArrayRef<double> Xs, ArrayRef<double> Ps,
-                     double U) {
+                     double U, bool ExpectCache = true) {
     ASSERT_TRUE(parse(IR));
     ASSERT_TRUE(split());
     verifyAll();
     Loader->setLinkage(GlobalValue::ExternalLinkage);
     Reader->setLinkage(GlobalValue::ExternalLinkage);
     CacheLayout L = std::move(Layout);
-    EXPECT_FALSE(L.Planes.empty()) << "nothing cached: a weak test";
+    if (ExpectCache)
+      EXPECT_FALSE(L.Planes.empty()) << "nothing cached: a weak test";
     AM->clear();
     F = Loader = Reader = nullptr;
     Expected<JITEngine &> E = JITEngine::get();
@@ -631,11 +632,11 @@ exit:
                 Xs, Ps, /*U=*/0.75);
 }
 
-// BUG: see DependenceAnalysisTest.DISABLED_LcssaPhiLeavingDivergentLoop-
-// IsDependent. The loader jumps over the loop's dependent back edge, runs
-// one iteration and caches that value of the LCSSA phi %A; the reader loads
-// it instead of running the loop %p times.
-TEST_F(SplitShaderRunTest, DISABLED_RunsLcssaDivergentLoopBitExact) {
+// Regression (DependenceAnalysisTest.LcssaPhiLeavingDivergentLoopIsDependent):
+// the LCSSA phi %A leaves a loop whose trip count depends on %p, so it is
+// dependent and nothing can be cached; the loader once cached the value of
+// its single iteration.
+TEST_F(SplitShaderRunTest, RunsLcssaDivergentLoopBitExact) {
   checkBitExact(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -654,13 +655,13 @@ exit:
   ret double %C
 }
 )",
-                Xs, Ps, /*U=*/0.75);
+                Xs, Ps, /*U=*/0.75, /*ExpectCache=*/false);
 }
 
-// BUG: see DependenceAnalysisTest.DISABLED_HeaderPhiSelectedByDependent-
-// BackEdges. %R is cached with the value the loader computes after
-// jumping from %header straight to %b.
-TEST_F(SplitShaderRunTest, DISABLED_RunsBackEdgeSelectedHeaderPhiBitExact) {
+// Regression (DependenceAnalysisTest.HeaderPhiSelectedByDependentBackEdges):
+// %R was cached with the value the loader computed after jumping from
+// %header straight to %b.
+TEST_F(SplitShaderRunTest, RunsBackEdgeSelectedHeaderPhiBitExact) {
   checkBitExact(R"(
 define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
@@ -683,7 +684,7 @@ exit:
   ret double %S
 }
 )",
-                Xs, Ps, /*U=*/0.75);
+                Xs, Ps, /*U=*/0.75, /*ExpectCache=*/false);
 }
 
 } // namespace

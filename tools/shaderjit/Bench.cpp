@@ -1,0 +1,981 @@
+//===- Bench.cpp - shaderjit bench: the paper's Table 1 and Figures 7-8 ---===//
+///
+/// \file
+/// The benchmark harness of the paper's section 4.1, a client of the public
+/// API only. On the default scene's floor (the largest object, as in the
+/// paper) it times, for every control parameter of Texture and of Phong (Phong
+/// shades the floor's pixels too, with the largest Phong object's values):
+///
+///  1. Measure the machine's copy bandwidth (memcpy of a 256 MiB buffer, on
+///     one thread and on every hardware thread at once; read + write bytes).
+///  2. Compile every specialization with a fresh Engine whose disk cache is
+///     off (cold compiles), in exact and in fast mode, keeping the phase
+///     timings; the front end's timings come from Shader::timings().
+///  3. For each resolution (the paper's 320x243 and 1920x1080): gather the
+///     floor's span; per parameter and mode, run original, loader and reader
+///     once (warm-up), check the reader against the original (exact: memcmp
+///     of the float colour planes, at the moved and at the loaded value;
+///     fast: the max abs error against the exact original), then time the
+///     three kernels interleaved for N runs and keep median, min and max.
+///  4. Specialization latency for one Phong parameter: cold (fresh engine,
+///     no disk), warm (second Engine::specialize, from memory), disk (a new
+///     engine reading entries a first engine wrote to a temporary folder).
+///  5. Write results.json, results.md (Table 1's layout, with the paper's
+///     numbers beside ours) and, through bench/plot.py, figure7.png and
+///     figure8.png.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Commands.h"
+
+#include "shaderjit/Engine.h"
+#include "shaderjit/GBuffer.h"
+#include "shaderjit/Scene.h"
+#include "shaderjit/Session.h"
+#include "shaderjit/Shader.h"
+#include "shaderjit/Version.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#ifndef SHADERJIT_BENCH_DIR
+#define SHADERJIT_BENCH_DIR "bench"
+#endif
+
+namespace shaderjit {
+namespace tool {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point T0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - T0).count();
+}
+
+struct Stats {
+  double Median = 0, Min = 0, Max = 0;
+  size_t Runs = 0;
+};
+
+Stats summarize(std::vector<double> V) {
+  Stats S;
+  if (V.empty())
+    return S;
+  std::sort(V.begin(), V.end());
+  size_t N = V.size();
+  S.Median = N % 2 ? V[N / 2] : 0.5 * (V[N / 2 - 1] + V[N / 2]);
+  S.Min = V.front();
+  S.Max = V.back();
+  S.Runs = N;
+  return S;
+}
+
+Json toJson(const Stats &S) {
+  return Json{{"median", S.Median}, {"min", S.Min}, {"max", S.Max},
+              {"runs", S.Runs}};
+}
+
+/// The paper's Table 1 (Guenter, Knoblock, Ruf, "Specializing Shaders",
+/// SIGGRAPH 95, section 4.1): Texture on the floor of Plate 1 at 320x243 on
+/// a 90 MHz Pentium; seconds, and the ratio user shader / cache reader.
+struct PaperRow {
+  const char *Param;
+  double User, Loader, Reader, Ratio;
+};
+constexpr PaperRow PaperTable1[] = {
+    {"scale_z", 31.14, 2.24, 30.54, 1.02},
+    {"scale_y", 31.15, 2.43, 30.46, 1.02},
+    {"scale_x", 31.14, 2.24, 30.22, 1.03},
+    {"r2", 31.27, 32.25, 0.70, 44.95},
+    {"r1", 30.95, 32.11, 0.72, 42.82},
+    {"ambient", 31.15, 31.33, 0.33, 93.03},
+    {"kd", 31.15, 31.22, 0.34, 92.69},
+    {"ks", 31.15, 31.02, 0.33, 93.26},
+    {"specular", 31.11, 30.70, 0.80, 38.80},
+    {"blur", 31.15, 31.32, 0.48, 65.45},
+    {"amplitude", 31.15, 32.43, 1.50, 20.83},
+    {"flt_terms", 44.81, 2.23, 43.08, 1.04},
+    {"blue1", 31.15, 31.25, 0.32, 95.87},
+    {"blue0", 31.15, 31.47, 0.33, 95.17},
+    {"green1", 31.15, 31.06, 0.32, 96.94},
+    {"green0", 31.15, 31.03, 0.33, 95.64},
+    {"red1", 31.15, 31.07, 0.33, 95.20},
+    {"red0", 31.15, 31.24, 0.32, 97.05},
+};
+
+const PaperRow *paperRow(const std::string &Param) {
+  for (const PaperRow &R : PaperTable1)
+    if (Param == R.Param)
+      return &R;
+  return nullptr;
+}
+
+/// The paper's statements about its results (section 4.1-4.2): speedup
+/// thresholds and how many parameters reached them.
+struct PaperThreshold {
+  double Ratio;
+  unsigned Count;
+};
+const std::map<std::string, std::vector<PaperThreshold>> PaperThresholds = {
+    {"phong", {{3, 7}, {7, 6}}},       // of 10 parameters
+    {"texture", {{25, 14}, {90, 9}}}}; // of 18 parameters
+const std::map<std::string, std::pair<double, double>> PaperRange = {
+    {"phong", {1.4, 7.4}}, {"texture", {1.0, 97.0}}};
+
+// Targets of the performance model (DESIGN.md section 6).
+constexpr double FloorTarget = 2.0;        // reader time / memory floor
+constexpr double LoaderTarget = 1.5;       // loader time / original time
+constexpr double ColdTargetMs = 50;        // fresh engine, no disk
+constexpr double WarmTargetMs = 0.1;       // second specialize, from memory
+constexpr double DiskTargetMs = 5;         // new engine, from disk
+
+/// Output bytes per pixel: three float colour planes.
+constexpr unsigned OutputBytes = 12;
+
+struct Bandwidth {
+  Stats OneThreadSeconds, AllThreadsSeconds;
+  double OneThreadGBs = 0, AllThreadsGBs = 0;
+  unsigned Threads = 1;
+  size_t Bytes = 0;
+  /// The larger of the two, in bytes per second: the floor's denominator.
+  double BytesPerSecond = 0;
+};
+
+/// Copy bandwidth: memcpy of a Bytes-sized buffer into another, counted as
+/// 2 x Bytes of traffic (read + write), median of Reps copies, on one thread
+/// and with every hardware thread copying its own slice at once.
+Bandwidth measureBandwidth(size_t Bytes, int Reps) {
+  Bandwidth B;
+  B.Bytes = Bytes;
+  B.Threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<char> Src(Bytes), Dst(Bytes);
+  // Fault every page in before timing.
+  std::memset(Src.data(), 1, Bytes);
+  std::memset(Dst.data(), 2, Bytes);
+  std::vector<double> One, All;
+  for (int R = 0; R <= Reps; ++R) {
+    auto T0 = Clock::now();
+    std::memcpy(Dst.data(), Src.data(), Bytes);
+    double S = msSince(T0) / 1e3;
+    if (R)
+      One.push_back(S); // the first copy is a warm-up
+  }
+  size_t Slice = (Bytes / B.Threads + 63) / 64 * 64;
+  for (int R = 0; R <= Reps; ++R) {
+    std::vector<std::thread> Pool;
+    auto T0 = Clock::now();
+    for (unsigned T = 0; T < B.Threads; ++T)
+      Pool.emplace_back([&, T] {
+        size_t Begin = std::min(Bytes, T * Slice);
+        size_t End = std::min(Bytes, Begin + Slice);
+        std::memcpy(Dst.data() + Begin, Src.data() + Begin, End - Begin);
+      });
+    for (std::thread &Th : Pool)
+      Th.join();
+    double S = msSince(T0) / 1e3;
+    if (R)
+      All.push_back(S);
+  }
+  B.OneThreadSeconds = summarize(One);
+  B.AllThreadsSeconds = summarize(All);
+  B.OneThreadGBs = 2.0 * Bytes / B.OneThreadSeconds.Median / 1e9;
+  B.AllThreadsGBs = 2.0 * Bytes / B.AllThreadsSeconds.Median / 1e9;
+  B.BytesPerSecond = std::max(B.OneThreadGBs, B.AllThreadsGBs) * 1e9;
+  return B;
+}
+
+/// The slider position the reader shades at: three quarters along the
+/// parameter's range (a quarter of a unit above the value without one),
+/// rounded for an int parameter, and never the loaded value.
+double movedValue(const ParamInfo &P, double Loaded) {
+  double V = P.HasRange ? P.Min + 0.75 * (P.Max - P.Min) : Loaded + 0.25;
+  if (P.Type == ParamInfo::Kind::Int)
+    V = std::round(V);
+  if (V == Loaded)
+    V = P.Type == ParamInfo::Kind::Int ? Loaded + 1 : Loaded * 0.5 + 0.125;
+  return V;
+}
+
+bool samePlanes(const ColourPlanes &A, const ColourPlanes &B) {
+  size_t N = A.Rf.size();
+  if (B.Rf.size() != N || A.Gf.size() != N || B.Gf.size() != N ||
+      A.Bf.size() != N || B.Bf.size() != N)
+    return false;
+  size_t Bytes = N * sizeof(float);
+  return !std::memcmp(A.Rf.data(), B.Rf.data(), Bytes) &&
+         !std::memcmp(A.Gf.data(), B.Gf.data(), Bytes) &&
+         !std::memcmp(A.Bf.data(), B.Bf.data(), Bytes);
+}
+
+double maxAbsError(const ColourPlanes &A, const ColourPlanes &B) {
+  double E = 0;
+  auto Plane = [&](const std::vector<float> &X, const std::vector<float> &Y) {
+    if (X.size() != Y.size()) {
+      E = std::numeric_limits<double>::infinity();
+      return;
+    }
+    for (size_t K = 0; K < X.size(); ++K) {
+      if (std::isnan(X[K]) != std::isnan(Y[K]))
+        E = std::numeric_limits<double>::infinity();
+      else if (!std::isnan(X[K]))
+        E = std::max(E, std::fabs(double(X[K]) - double(Y[K])));
+    }
+  };
+  Plane(A.Rf, B.Rf);
+  Plane(A.Gf, B.Gf);
+  Plane(A.Bf, B.Bf);
+  return E;
+}
+
+/// One shader under test: the program, the values its parameters take
+/// before the slider moves, and where the values came from.
+struct BenchShader {
+  std::string Name;   ///< "phong", "texture"
+  std::string Title;  ///< "Phong", "Texture"
+  std::string ValuesFrom;
+  std::shared_ptr<const Shader> Program;
+  std::vector<double> Values;
+  /// Indexed by mode (0 exact, 1 fast).
+  std::shared_ptr<const OriginalKernel> Original[2];
+  std::vector<std::shared_ptr<const Specialization>> Specs[2];
+  std::vector<double> SpecializeMs[2];
+};
+
+const char *ModeNames[2] = {"exact", "fast"};
+
+/// Times and checks one (shader, parameter, mode) on a span.
+Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
+              const PixelSpan &Span, const ObjectGeometry &Geometry,
+              int Runs, double BytesPerSecond, ColourPlanes *ExactOriginal) {
+  const ParamInfo &P = BS.Program->params()[ParamIndex];
+  const Specialization &Spec = *BS.Specs[Mode][ParamIndex];
+  const OriginalKernel &Orig = *BS.Original[Mode];
+  const SpecializationInfo &Info = Spec.info();
+
+  std::vector<double> Loaded = BS.Values, Moved = BS.Values;
+  Moved[ParamIndex] = movedValue(P, Loaded[ParamIndex]);
+  std::vector<double> U0 = makeUniforms(Geometry, Loaded);
+  std::vector<double> U1 = makeUniforms(Geometry, Moved);
+
+  CacheBuffer Cache = Spec.allocateCache(Span.size());
+  ColourPlanes OrigOut, ReadOut;
+
+  // Warm-up, and the checks: at the loaded value, then at the moved one.
+  bool Verified = true;
+  Orig.run(Span, U0, OrigOut);
+  Spec.runLoader(Span, U0, Cache);
+  Spec.runReader(Span, U0, Cache, ReadOut);
+  Verified &= samePlanes(OrigOut, ReadOut);
+  Orig.run(Span, U1, OrigOut);
+  Spec.runReader(Span, U1, Cache, ReadOut);
+  Verified &= samePlanes(OrigOut, ReadOut);
+  double MaxErr = 0;
+  if (Mode == 0)
+    *ExactOriginal = OrigOut;
+  else
+    MaxErr = maxAbsError(ReadOut, *ExactOriginal);
+
+  // Interleaved so that load on the shared machine hits all three alike.
+  // The reader follows the original (not the loader) so that it does not
+  // find the cache freshly written in the CPU's caches.
+  std::vector<double> TOrig, TLoad, TRead;
+  for (int R = 0; R < Runs; ++R) {
+    auto T0 = Clock::now();
+    Orig.run(Span, U1, OrigOut);
+    TOrig.push_back(msSince(T0));
+    T0 = Clock::now();
+    Spec.runReader(Span, U1, Cache, ReadOut);
+    TRead.push_back(msSince(T0));
+    T0 = Clock::now();
+    Spec.runLoader(Span, U0, Cache);
+    TLoad.push_back(msSince(T0));
+  }
+  // The timed runs must have produced the same image.
+  Spec.runReader(Span, U1, Cache, ReadOut);
+  Verified &= samePlanes(OrigOut, ReadOut);
+
+  Stats SO = summarize(TOrig), SL = summarize(TLoad), SR = summarize(TRead);
+  double FloorMs = double(Span.size()) *
+                   (Info.BytesPerPixel + Info.ReaderInputBytes + OutputBytes) /
+                   BytesPerSecond * 1e3;
+  Json J;
+  J["original_ms"] = toJson(SO);
+  J["loader_ms"] = toJson(SL);
+  J["reader_ms"] = toJson(SR);
+  J["ratio"] = SR.Median > 0 ? SO.Median / SR.Median : 0.0;
+  J["loader_over_original"] = SO.Median > 0 ? SL.Median / SO.Median : 0.0;
+  J["bytes_per_pixel"] = Info.BytesPerPixel;
+  J["reader_input_bytes"] = Info.ReaderInputBytes;
+  J["floor_ms"] = FloorMs;
+  J["reader_over_floor"] = FloorMs > 0 ? SR.Median / FloorMs : 0.0;
+  J["unspecialized"] = Info.Unspecialized;
+  if (Info.Unspecialized)
+    J["reason"] = Info.Reason;
+  J["moved_value"] = Moved[ParamIndex];
+  if (Mode == 0)
+    J["verified"] = Verified;
+  else
+    J["max_abs_error"] = MaxErr;
+  return J;
+}
+
+std::string cpuModel() {
+  std::ifstream In("/proc/cpuinfo");
+  std::string Line;
+  while (std::getline(In, Line))
+    if (Line.rfind("model name", 0) == 0) {
+      size_t Colon = Line.find(':');
+      if (Colon != std::string::npos)
+        return Line.substr(Line.find_first_not_of(" \t", Colon + 1));
+    }
+  return "unknown";
+}
+
+std::string loadAverage() {
+  std::ifstream In("/proc/loadavg");
+  double A = 0, B = 0, C = 0;
+  In >> A >> B >> C;
+  char Buf[64];
+  snprintf(Buf, sizeof(Buf), "%.2f %.2f %.2f", A, B, C);
+  return Buf;
+}
+
+std::string fmt(const char *Format, double V) {
+  char Buf[64];
+  snprintf(Buf, sizeof(Buf), Format, V);
+  return Buf;
+}
+
+/// Milliseconds with three significant figures or more.
+std::string ms(double V) {
+  if (V >= 100)
+    return fmt("%.0f", V);
+  if (V >= 10)
+    return fmt("%.1f", V);
+  if (V >= 1)
+    return fmt("%.2f", V);
+  return fmt("%.3g", V);
+}
+
+std::string msStats(const Json &S) {
+  return ms(S["median"].get<double>()) + " (" + ms(S["min"].get<double>()) +
+         "–" + ms(S["max"].get<double>()) + ")";
+}
+
+std::string ratio(double V) { return V >= 10 ? fmt("%.1f", V) : fmt("%.2f", V); }
+
+/// A target's entry in results.json and results.md.
+Json target(std::string Name, std::string Goal, double Measured,
+            std::string Shown, bool Met) {
+  return Json{{"name", std::move(Name)},
+              {"goal", std::move(Goal)},
+              {"measured", Measured},
+              {"shown", std::move(Shown)},
+              {"met", Met}};
+}
+
+/// Counts parameters at or above a ratio in one shader's rows.
+unsigned countAtLeast(const Json &Rows, const char *Mode, double Threshold) {
+  unsigned N = 0;
+  for (const Json &R : Rows)
+    N += R[Mode]["ratio"].get<double>() >= Threshold;
+  return N;
+}
+
+std::pair<double, double> ratioRange(const Json &Rows, const char *Mode) {
+  double Lo = std::numeric_limits<double>::infinity(), Hi = 0;
+  for (const Json &R : Rows) {
+    double V = R[Mode]["ratio"].get<double>();
+    Lo = std::min(Lo, V);
+    Hi = std::max(Hi, V);
+  }
+  return {Lo, Hi};
+}
+
+/// Evaluates the targets against the measured results.
+Json evaluateTargets(const Json &Results) {
+  Json T = Json::array();
+  const Json &Resolutions = Results["resolutions"];
+  // The thresholds of the paper, at every resolution (exact mode).
+  for (const Json &Res : Resolutions) {
+    std::string Size = std::to_string(Res["width"].get<int>()) + "x" +
+                       std::to_string(Res["height"].get<int>());
+    for (const Json &Sh : Res["shaders"]) {
+      std::string Name = Sh["shader"];
+      unsigned Total = unsigned(Sh["rows"].size());
+      for (const PaperThreshold &PT : PaperThresholds.at(Name)) {
+        unsigned N = countAtLeast(Sh["rows"], "exact", PT.Ratio);
+        T.push_back(target(Sh["title"].get<std::string>() + " parameters >= " +
+                               fmt("%g", PT.Ratio) + "x at " + Size,
+                           ">= " + std::to_string(PT.Count) + " of " +
+                               std::to_string(Total) + " (the paper)",
+                           N,
+                           std::to_string(N) + " of " + std::to_string(Total),
+                           N >= PT.Count));
+      }
+    }
+  }
+  // No ratio below 1.
+  for (int Mode = 0; Mode < 2; ++Mode) {
+    unsigned Below = 0;
+    double Lowest = std::numeric_limits<double>::infinity();
+    std::string Where;
+    for (const Json &Res : Resolutions)
+      for (const Json &Sh : Res["shaders"])
+        for (const Json &R : Sh["rows"]) {
+          double V = R[ModeNames[Mode]]["ratio"].get<double>();
+          if (V < Lowest) {
+            Lowest = V;
+            Where = Sh["title"].get<std::string>() + " " +
+                    R["param"].get<std::string>() + " at " +
+                    std::to_string(Res["width"].get<int>()) + "x" +
+                    std::to_string(Res["height"].get<int>());
+          }
+          Below += V < 1.0;
+        }
+    T.push_back(target(std::string("ratios below 1.0 (") + ModeNames[Mode] +
+                           " mode, every resolution)",
+                       "none", Below,
+                       std::to_string(Below) + " (lowest " + ratio(Lowest) +
+                           "x: " + Where + ")",
+                       Below == 0));
+  }
+  // Reader / floor and loader / original at the largest resolution, per
+  // parameter (exact mode).
+  const Json &Largest = Resolutions.back();
+  std::string Size = std::to_string(Largest["width"].get<int>()) + "x" +
+                     std::to_string(Largest["height"].get<int>());
+  for (const Json &Sh : Largest["shaders"])
+    for (const Json &R : Sh["rows"]) {
+      double F = R["exact"]["reader_over_floor"].get<double>();
+      T.push_back(target(Sh["title"].get<std::string>() + " " +
+                             R["param"].get<std::string>() +
+                             ": reader / memory floor at " + Size,
+                         "<= " + fmt("%g", FloorTarget) + "x", F,
+                         ratio(F) + "x", F <= FloorTarget));
+    }
+  for (const Json &Sh : Largest["shaders"])
+    for (const Json &R : Sh["rows"]) {
+      double L = R["exact"]["loader_over_original"].get<double>();
+      T.push_back(target(Sh["title"].get<std::string>() + " " +
+                             R["param"].get<std::string>() +
+                             ": loader / original at " + Size,
+                         "<= " + fmt("%g", LoaderTarget) + "x", L,
+                         ratio(L) + "x", L <= LoaderTarget));
+    }
+  const Json &Lat = Results["latency"];
+  auto Latency = [&](const char *Key, const char *What, double Goal) {
+    double V = Lat[Key]["median"].get<double>();
+    T.push_back(target(std::string("specialization latency, ") + What + " (" +
+                           Lat["shader"].get<std::string>() + " " +
+                           Lat["param"].get<std::string>() + ")",
+                       "<= " + fmt("%g", Goal) + " ms", V, ms(V) + " ms",
+                       V <= Goal));
+  };
+  Latency("cold_ms", "cold", ColdTargetMs);
+  Latency("warm_memory_ms", "warm from memory", WarmTargetMs);
+  Latency("disk_ms", "from disk", DiskTargetMs);
+  return T;
+}
+
+/// results.md: Table 1's layout per shader and resolution, the latency
+/// tables and the targets.
+std::string markdown(const Json &Results) {
+  std::ostringstream O;
+  const Json &M = Results["machine"];
+  O << "# shaderjit bench results\n\n"
+    << "`" << Results["command"].get<std::string>() << "` on "
+    << M["cpu"].get<std::string>() << " (" << M["cores"].get<unsigned>()
+    << " hardware threads, a shared machine; load average "
+    << M["load_average_start"].get<std::string>() << " at the start, "
+    << M["load_average_end"].get<std::string>() << " at the end), shaderjit "
+    << Results["version"].get<std::string>() << ". Times in milliseconds: "
+    << "median (min–max) of " << Results["runs"].get<int>()
+    << " runs after a warm-up; the ratio is user shader / cache reader "
+       "(medians of the same run).\n\n";
+  const Json &BW = Results["bandwidth"];
+  O << "Copy bandwidth: " << fmt("%.1f", BW["one_thread_gbs"].get<double>())
+    << " GB/s on one thread, "
+    << fmt("%.1f", BW["all_threads_gbs"].get<double>()) << " GB/s on "
+    << BW["threads"].get<unsigned>()
+    << " threads (memcpy of a 256 MiB buffer, 2 x 256 MiB read + write "
+       "bytes, median of "
+    << BW["one_thread_s"]["runs"].get<size_t>()
+    << "); the reader's floor is pixels x (cache bytes + G-buffer input bytes "
+       "+ 12 output bytes) / the larger of the two.\n\n";
+
+  for (const Json &Res : Results["resolutions"]) {
+    for (const Json &Sh : Res["shaders"]) {
+      std::string Name = Sh["shader"];
+      bool IsTexture = Name == "texture";
+      O << "## " << Sh["title"].get<std::string>() << ", "
+        << Res["width"].get<int>() << "x" << Res["height"].get<int>() << " ("
+        << Res["pixels"].get<size_t>() << " pixels of the floor)\n\n"
+        << Sh["note"].get<std::string>() << "\n\n";
+      O << "| Parameter | User Shader | Cache Loader | Cache Reader | Ratio |"
+        << (IsTexture ? " Paper ratio |" : "")
+        << " B/px | Reader / floor | Loader / user | Verified | Fast reader "
+           "| Fast ratio | Fast max error |\n"
+        << "| --- | ---: | ---: | ---: | ---: |" << (IsTexture ? " ---: |" : "")
+        << " ---: | ---: | ---: | :---: | ---: | ---: | ---: |\n";
+      for (const Json &R : Sh["rows"]) {
+        const Json &E = R["exact"], &F = R["fast"];
+        O << "| " << R["param"].get<std::string>() << " | "
+          << msStats(E["original_ms"]) << " | " << msStats(E["loader_ms"])
+          << " | " << msStats(E["reader_ms"]) << " | "
+          << ratio(E["ratio"].get<double>()) << " |";
+        if (IsTexture)
+          O << " " << ratio(R["paper_ratio"].get<double>()) << " |";
+        O << " " << E["bytes_per_pixel"].get<unsigned>()
+          << (E["unspecialized"].get<bool>() ? " (unspecialized)" : "") << " | "
+          << ratio(E["reader_over_floor"].get<double>()) << " | "
+          << ratio(E["loader_over_original"].get<double>()) << " | "
+          << (E["verified"].get<bool>() ? "yes" : "**NO**") << " | "
+          << ms(F["reader_ms"]["median"].get<double>()) << " | "
+          << ratio(F["ratio"].get<double>()) << " | "
+          << fmt("%.3g", F["max_abs_error"].get<double>()) << " |\n";
+      }
+      auto [Lo, Hi] = ratioRange(Sh["rows"], "exact");
+      auto [PLo, PHi] = PaperRange.at(Name);
+      O << "\nOurs (exact): ratios " << ratio(Lo) << " to " << ratio(Hi);
+      for (const PaperThreshold &PT : PaperThresholds.at(Name))
+        O << "; " << countAtLeast(Sh["rows"], "exact", PT.Ratio) << " of "
+          << Sh["rows"].size() << " at least " << fmt("%g", PT.Ratio) << "x";
+      O << ". The paper: " << fmt("%.1f", PLo) << " to " << fmt("%.1f", PHi);
+      for (const PaperThreshold &PT : PaperThresholds.at(Name))
+        O << "; " << PT.Count << " at least " << fmt("%g", PT.Ratio) << "x";
+      O << (IsTexture
+                ? " (Table 1, 320x243 on a 90 MHz Pentium).\n\n"
+                : ". The paper gives no per-parameter Phong numbers in its "
+                  "text (Figure 7 is a chart; the table of absolute data for "
+                  "Phong is omitted), only these statements.\n\n");
+    }
+  }
+
+  O << "## Specialization latency by phase (ms)\n\n"
+    << "Cold compiles with the disk cache off. Front end (once per shader, "
+       "`Shader::timings()`): ";
+  bool First = true;
+  for (const Json &Sp : Results["specialization"]) {
+    O << (First ? "" : "; ") << Sp["title"].get<std::string>() << " clang "
+      << ms(Sp["frontend"]["clang_ms"].get<double>()) << " + canonicalize "
+      << ms(Sp["frontend"]["canonicalize_ms"].get<double>());
+    First = false;
+  }
+  O << ".\n\n";
+  for (const Json &Sp : Results["specialization"]) {
+    O << "| " << Sp["title"].get<std::string>()
+      << " parameter | Analysis+split | Optimization | JIT link | "
+         "Engine::specialize | Fast: analysis | optimization | link | total "
+         "|\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
+         "|\n";
+    for (const Json &R : Sp["params"]) {
+      O << "| " << R["param"].get<std::string>();
+      for (const char *Mode : ModeNames) {
+        const Json &T = R[Mode];
+        O << " | " << ms(T["analysis_ms"].get<double>()) << " | "
+          << ms(T["optimize_ms"].get<double>()) << " | "
+          << ms(T["link_ms"].get<double>()) << " | "
+          << ms(T["total_ms"].get<double>());
+      }
+      O << " |\n";
+    }
+    O << "\n";
+  }
+  const Json &Lat = Results["latency"];
+  O << "## Specialization latency, " << Lat["shader"].get<std::string>()
+    << " `" << Lat["param"].get<std::string>() << "` (ms)\n\n"
+    << "| Path | Median | Min | Max | Runs |\n| --- | ---: | ---: | ---: | "
+       "---: |\n";
+  for (auto [Key, What] :
+       {std::pair{"cold_ms", "cold (fresh engine, no disk)"},
+        std::pair{"warm_memory_ms", "warm (second specialize, from memory)"},
+        std::pair{"disk_ms", "disk (new engine, entry written by another)"}}) {
+    const Json &S = Lat[Key];
+    O << "| " << What << " | " << ms(S["median"].get<double>()) << " | "
+      << ms(S["min"].get<double>()) << " | " << ms(S["max"].get<double>())
+      << " | " << S["runs"].get<size_t>() << " |\n";
+  }
+
+  O << "\n## Targets\n\n";
+  unsigned Met = 0, Total = 0;
+  for (const Json &T : Results["targets"]) {
+    Met += T["met"].get<bool>();
+    ++Total;
+  }
+  O << Met << " of " << Total << " met.\n\n"
+    << "| Target | Goal | Measured | |\n| --- | --- | --- | --- |\n";
+  for (const Json &T : Results["targets"])
+    O << "| " << T["name"].get<std::string>() << " | "
+      << T["goal"].get<std::string>() << " | "
+      << T["shown"].get<std::string>() << " | "
+      << (T["met"].get<bool>() ? "met" : "**missed**") << " |\n";
+  return O.str();
+}
+
+/// Runs bench/plot.py with a Python that has matplotlib; returns a note
+/// saying what happened.
+std::string plotFigures(const std::string &OutDir, bool &Made) {
+  Made = false;
+  std::string Script = std::string(SHADERJIT_BENCH_DIR) + "/plot.py";
+  if (!std::filesystem::exists(Script))
+    Script = "bench/plot.py";
+  if (!std::filesystem::exists(Script))
+    return "figures not made: bench/plot.py not found";
+  // A python3 on PATH may lack matplotlib (a pyenv shim); Debian's has it
+  // once scripts/setup.sh installed python3-matplotlib.
+  for (const char *Py : {"python3", "/usr/bin/python3"}) {
+    std::string Probe =
+        std::string(Py) + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(Probe.c_str()) != 0)
+      continue;
+    std::string Cmd = std::string(Py) + " '" + Script + "' '" + OutDir +
+                      "/results.json' '" + OutDir + "'";
+    if (std::system(Cmd.c_str()) == 0) {
+      Made = true;
+      return std::string("figures made by ") + Py + " " + Script;
+    }
+    return std::string("figures not made: ") + Cmd + " failed";
+  }
+  return "figures not made: no python3 with matplotlib (run "
+         "scripts/setup.sh, then python3 bench/plot.py " +
+         OutDir + "/results.json " + OutDir + ")";
+}
+
+} // namespace
+
+int runBench(const BenchOptions &O) {
+  auto Start = Clock::now();
+  std::string LoadStart = loadAverage();
+  std::string Command = "shaderjit bench";
+  if (O.Width)
+    Command += " --width " + std::to_string(O.Width) + " --height " +
+               std::to_string(O.Height);
+  Command += " --runs " + std::to_string(O.Runs) + " --out " + O.OutDir;
+  if (O.Quick)
+    Command += " --quick";
+
+  std::vector<std::pair<int, int>> Sizes;
+  if (O.Width)
+    Sizes.push_back({O.Width, O.Height});
+  else if (O.Quick)
+    Sizes.push_back({320, 243});
+  else
+    Sizes = {{320, 243}, {1920, 1080}};
+
+  std::error_code EC;
+  std::filesystem::create_directories(O.OutDir, EC);
+  if (EC)
+    return fail({Diagnostic::error(O.OutDir, "cannot create the output "
+                                             "folder: " + EC.message())});
+
+  Scene Sc = defaultScene();
+  auto Shading = prepareShading(Sc);
+  if (!Shading)
+    return fail(Shading.diagnostics());
+
+  // The floor, and the largest Phong object at the paper's size (its values
+  // drive Phong on the floor's pixels).
+  auto G0 = renderGBuffer(Sc, 320, 243);
+  if (!G0)
+    return fail(G0.diagnostics());
+  std::vector<size_t> Count(Shading->size() + 1, 0);
+  for (uint32_t Id : G0->ObjectId)
+    if (Id != NoObject && Id <= Shading->size())
+      ++Count[Id];
+  int FloorIndex = -1, PhongIndex = -1;
+  for (size_t K = 0; K < Shading->size(); ++K) {
+    const ObjectShading &OS = (*Shading)[K];
+    if (OS.Name == "floor")
+      FloorIndex = int(K);
+    else if (OS.Program->name() == "Phong" &&
+             (PhongIndex < 0 || Count[K + 1] > Count[PhongIndex + 1]))
+      PhongIndex = int(K);
+  }
+  if (FloorIndex < 0 || PhongIndex < 0)
+    return fail({Diagnostic::error("bench", "the default scene has no floor "
+                                            "or no Phong object")});
+
+  BenchShader Shaders[2];
+  Shaders[0].Name = "phong";
+  Shaders[0].Title = "Phong";
+  Shaders[0].Program = (*Shading)[PhongIndex].Program;
+  Shaders[0].Values = (*Shading)[PhongIndex].Params;
+  Shaders[0].ValuesFrom = (*Shading)[PhongIndex].Name;
+  Shaders[1].Name = "texture";
+  Shaders[1].Title = "Texture";
+  Shaders[1].Program = (*Shading)[FloorIndex].Program;
+  Shaders[1].Values = (*Shading)[FloorIndex].Params;
+  Shaders[1].ValuesFrom = "floor";
+
+  printf("shaderjit bench: %s\n", Command.c_str());
+  printf("measuring copy bandwidth...\n");
+  fflush(stdout);
+  Bandwidth BW = measureBandwidth(size_t(256) << 20, O.Quick ? 3 : 11);
+  printf("  %.1f GB/s on one thread, %.1f GB/s on %u threads\n",
+         BW.OneThreadGBs, BW.AllThreadsGBs, BW.Threads);
+
+  // Cold compiles: one engine without a disk cache, each key compiled once.
+  printf("compiling %zu + %zu specializations, exact and fast...\n",
+         Shaders[0].Program->params().size(),
+         Shaders[1].Program->params().size());
+  fflush(stdout);
+  EngineOptions NoDisk;
+  NoDisk.DiskCache = false;
+  Engine E(NoDisk);
+  Json Specialization = Json::array();
+  for (BenchShader &BS : Shaders) {
+    Json Sp;
+    Sp["shader"] = BS.Name;
+    Sp["title"] = BS.Title;
+    Sp["frontend"] = {{"clang_ms", BS.Program->timings().Clang * 1e3},
+                      {"canonicalize_ms",
+                       BS.Program->timings().Canonicalize * 1e3}};
+    Json Rows = Json::array();
+    for (const ParamInfo &P : BS.Program->params())
+      Rows.push_back(Json{{"param", P.Name}});
+    for (int Mode = 0; Mode < 2; ++Mode) {
+      KernelConfig Config;
+      Config.Fast = Mode == 1;
+      auto Orig = E.original(*BS.Program, Config);
+      if (!Orig)
+        return fail(Orig.diagnostics());
+      BS.Original[Mode] = *Orig;
+      SpecializeOptions SO;
+      SO.Kernel = Config;
+      for (size_t K = 0; K < BS.Program->params().size(); ++K) {
+        auto T0 = Clock::now();
+        auto Spec = E.specialize(*BS.Program, {BS.Program->params()[K].Name},
+                                 SO);
+        double Total = msSince(T0);
+        if (!Spec)
+          return fail(Spec.diagnostics());
+        BS.Specs[Mode].push_back(*Spec);
+        const SpecializeTimings &T = (*Spec)->info().Timings;
+        Rows[K][ModeNames[Mode]] = {{"analysis_ms", T.Analysis * 1e3},
+                                    {"optimize_ms", T.Optimize * 1e3},
+                                    {"link_ms", T.Link * 1e3},
+                                    {"total_ms", Total}};
+      }
+    }
+    Sp["params"] = std::move(Rows);
+    Specialization.push_back(std::move(Sp));
+  }
+
+  Json Resolutions = Json::array();
+  for (auto [W, H] : Sizes) {
+    auto G = renderGBuffer(Sc, W, H);
+    if (!G)
+      return fail(G.diagnostics());
+    uint32_t FloorId = uint32_t(FloorIndex + 1);
+    PixelSpan Span = gatherPixels(*G, FloorId);
+    const ObjectGeometry &Geometry = G->Objects[FloorIndex];
+    printf("%dx%d: %zu floor pixels\n", W, H, Span.size());
+    Json Res;
+    Res["width"] = W;
+    Res["height"] = H;
+    Res["pixels"] = Span.size();
+    Json ShaderResults = Json::array();
+    for (const BenchShader &BS : Shaders) {
+      Json Sh;
+      Sh["shader"] = BS.Name;
+      Sh["title"] = BS.Title;
+      Sh["object"] = "floor";
+      Sh["values_from"] = BS.ValuesFrom;
+      Sh["note"] =
+          BS.Name == "texture"
+              ? std::string("Texture on the floor, with the scene's values "
+                            "(amplitude 12, the rest the defaults).")
+              : "Phong on the floor's pixels (the floor's span shaded by the "
+                "Phong shader), with the values of the largest Phong object, " +
+                    BS.ValuesFrom + ".";
+      Json Rows = Json::array();
+      for (size_t K = 0; K < BS.Program->params().size(); ++K) {
+        const std::string &Param = BS.Program->params()[K].Name;
+        Json Row;
+        Row["param"] = Param;
+        if (BS.Name == "texture") {
+          const PaperRow *PR = paperRow(Param);
+          Row["paper_ratio"] = PR ? Json(PR->Ratio) : Json();
+        }
+        ColourPlanes ExactOriginal;
+        for (int Mode = 0; Mode < 2; ++Mode)
+          Row[ModeNames[Mode]] = benchRow(BS, K, Mode, Span, Geometry, O.Runs,
+                                          BW.BytesPerSecond, &ExactOriginal);
+        const Json &Ex = Row["exact"];
+        printf("  %-8s %-10s orig %9s  loader %9s  reader %9s  %7sx  %3u B/px "
+               " floor %6sx  %s\n",
+               BS.Name.c_str(), Param.c_str(),
+               ms(Ex["original_ms"]["median"].get<double>()).c_str(),
+               ms(Ex["loader_ms"]["median"].get<double>()).c_str(),
+               ms(Ex["reader_ms"]["median"].get<double>()).c_str(),
+               ratio(Ex["ratio"].get<double>()).c_str(),
+               Ex["bytes_per_pixel"].get<unsigned>(),
+               ratio(Ex["reader_over_floor"].get<double>()).c_str(),
+               Ex["verified"].get<bool>() ? "verified" : "NOT VERIFIED");
+        fflush(stdout);
+        Rows.push_back(std::move(Row));
+      }
+      Sh["rows"] = std::move(Rows);
+      ShaderResults.push_back(std::move(Sh));
+    }
+    Res["shaders"] = std::move(ShaderResults);
+    Resolutions.push_back(std::move(Res));
+  }
+
+  // Latency of one Phong parameter, the paper's running example.
+  printf("specialization latency...\n");
+  fflush(stdout);
+  const std::string LatencyParam = "specular";
+  const Shader &LatencyShader = *Shaders[0].Program;
+  int ColdReps = O.Quick ? 3 : 11, WarmReps = O.Quick ? 21 : 1001,
+      DiskReps = O.Quick ? 3 : 11;
+  std::vector<double> Cold, Warm, Disk;
+  for (int R = 0; R < ColdReps; ++R) {
+    Engine Fresh(NoDisk);
+    auto T0 = Clock::now();
+    auto S = Fresh.specialize(LatencyShader, {LatencyParam});
+    Cold.push_back(msSince(T0));
+    if (!S)
+      return fail(S.diagnostics());
+    if (R == 0)
+      for (int K = 0; K < WarmReps; ++K) {
+        auto T1 = Clock::now();
+        auto Again = Fresh.specialize(LatencyShader, {LatencyParam});
+        Warm.push_back(msSince(T1));
+        if (!Again)
+          return fail(Again.diagnostics());
+      }
+  }
+  std::string TempTemplate =
+      (std::filesystem::temp_directory_path() / "shaderjit-bench-XXXXXX")
+          .string();
+  if (!mkdtemp(TempTemplate.data()))
+    return fail({Diagnostic::error(TempTemplate, "cannot create a temporary "
+                                                 "folder")});
+  unsigned DiskHits = 0;
+  {
+    EngineOptions WithDisk;
+    WithDisk.CacheDir = TempTemplate;
+    {
+      Engine Writer(WithDisk);
+      auto S = Writer.specialize(LatencyShader, {LatencyParam});
+      if (!S)
+        return fail(S.diagnostics());
+    }
+    for (int R = 0; R < DiskReps; ++R) {
+      Engine Reader(WithDisk);
+      auto T0 = Clock::now();
+      auto S = Reader.specialize(LatencyShader, {LatencyParam});
+      Disk.push_back(msSince(T0));
+      if (!S)
+        return fail(S.diagnostics());
+      DiskHits += Reader.stats().DiskHits;
+    }
+  }
+  std::filesystem::remove_all(TempTemplate, EC);
+
+  Json Results;
+  Results["command"] = Command;
+  Results["version"] = std::string(version());
+  Results["machine"] = {{"cpu", cpuModel()},
+                        {"cores", std::thread::hardware_concurrency()},
+                        {"load_average_start", LoadStart},
+                        {"load_average_end", loadAverage()}};
+  Results["runs"] = O.Runs;
+  Results["quick"] = O.Quick;
+  Results["bandwidth"] = {
+      {"buffer_bytes", BW.Bytes},
+      {"method", "memcpy of a 256 MiB buffer into another, 2 x 256 MiB "
+                 "(read + write) per copy, median; on one thread and on "
+                 "every hardware thread at once (a slice each); the floor "
+                 "uses the larger"},
+      {"threads", BW.Threads},
+      {"one_thread_s", toJson(BW.OneThreadSeconds)},
+      {"all_threads_s", toJson(BW.AllThreadsSeconds)},
+      {"one_thread_gbs", BW.OneThreadGBs},
+      {"all_threads_gbs", BW.AllThreadsGBs},
+      {"floor_gbs", BW.BytesPerSecond / 1e9}};
+  Results["paper"] = {
+      {"citation", "B. Guenter, T. B. Knoblock, E. Ruf, \"Specializing "
+                   "Shaders\", SIGGRAPH 95, section 4.1, Table 1 and "
+                   "Figures 7-8"},
+      {"phong", "ratios 1.4 to 7.4; 7 of 10 parameters at least 3x, 6 at "
+                "least 7x (no per-parameter numbers in the text)"},
+      {"texture", "ratios 1.0 to 97.0; 14 of 18 parameters at least 25x, 9 "
+                  "at least 90x (Table 1)"}};
+  Results["specialization"] = std::move(Specialization);
+  Results["resolutions"] = std::move(Resolutions);
+  Results["latency"] = {{"shader", "phong"},
+                        {"param", LatencyParam},
+                        {"cold_ms", toJson(summarize(Cold))},
+                        {"warm_memory_ms", toJson(summarize(Warm))},
+                        {"disk_ms", toJson(summarize(Disk))},
+                        {"disk_hits", DiskHits}};
+  Results["targets"] = evaluateTargets(Results);
+  Results["seconds"] = msSince(Start) / 1e3;
+
+  std::string JsonPath = O.OutDir + "/results.json";
+  {
+    std::ofstream Out(JsonPath);
+    Out << Results.dump(2) << "\n";
+    if (!Out)
+      return fail({Diagnostic::error(JsonPath, "cannot write")});
+  }
+  bool Made = false;
+  std::string PlotNote = plotFigures(O.OutDir, Made);
+  Results["figures"] = {{"made", Made}, {"note", PlotNote}};
+  {
+    // Again, with the figures' outcome.
+    std::ofstream Out(JsonPath);
+    Out << Results.dump(2) << "\n";
+  }
+  std::string MdPath = O.OutDir + "/results.md";
+  {
+    std::ofstream Out(MdPath);
+    Out << markdown(Results);
+    if (Made)
+      Out << "\n![Figure 7: Phong](figure7.png)\n\n![Figure 8: "
+             "Texture](figure8.png)\n";
+    if (!Out)
+      return fail({Diagnostic::error(MdPath, "cannot write")});
+  }
+
+  unsigned Met = 0, Total = 0, Unverified = 0;
+  for (const Json &T : Results["targets"]) {
+    Met += T["met"].get<bool>();
+    ++Total;
+  }
+  for (const Json &Res : Results["resolutions"])
+    for (const Json &Sh : Res["shaders"])
+      for (const Json &R : Sh["rows"])
+        Unverified += !R["exact"]["verified"].get<bool>();
+  printf("latency (phong %s): cold %s ms, warm %s ms, disk %s ms (%u disk "
+         "hits)\n",
+         LatencyParam.c_str(), ms(summarize(Cold).Median).c_str(),
+         ms(summarize(Warm).Median).c_str(), ms(summarize(Disk).Median).c_str(),
+         DiskHits);
+  printf("targets: %u of %u met\n%s\nwrote %s, %s (%.0f s)\n", Met, Total,
+         PlotNote.c_str(), JsonPath.c_str(), MdPath.c_str(),
+         msSince(Start) / 1e3);
+  if (Unverified)
+    printf("%u rows DID NOT VERIFY against the original shader\n", Unverified);
+  return Unverified ? 1 : 0;
+}
+
+} // namespace tool
+} // namespace shaderjit

@@ -1,0 +1,1160 @@
+//===- Serve.cpp - shaderjit serve: the driver loop as a web page ---------===//
+///
+/// \file
+/// `shaderjit serve` runs the paper's driver loop (section 2.3, Figure 4)
+/// behind a small HTTP server (cpp-httplib) and serves a page that drives it
+/// (tools/shaderjit/web, embedded at build time by cmake/EmbedWeb.cmake):
+/// click an object, grab a slider (the object's shader is specialized on the
+/// parameter and the loader runs once), drag (the reader reshades), read the
+/// timings. docs/viewer.md describes the protocol and the design:
+///
+///  1. Sessions: each browser tab creates a viewer session (a G-buffer at
+///     the tab's resolution and a shaderjit::Session over it); requests name
+///     it. At most MaxSessions live; creating one more evicts the least
+///     recently used, whose tab transparently creates a new one. Each
+///     session has a mutex, so requests on one session run one at a time;
+///     the page keeps at most one request in flight and coalesces the rest
+///     (newest value wins). All sessions share one Engine.
+///  2. Frames: an update answers with a binary frame, a little-endian u32
+///     header length, a JSON header (rectangle, stats) and the RGBA8 pixels
+///     of the changed object's bounding rectangle. Pixels are the linear
+///     image encoded to 8-bit sRGB exactly as writeImage encodes a PNG
+///     (encodeSRGB of lib/Render/ImageIO.cpp, replicated here through an
+///     exact table), so the page shows what `shaderjit render` writes.
+///  3. Safety: only the embedded files are served; shader files are
+///     confined to one folder (plain names, no `..`, no absolute paths, no
+///     symlink escaping it); bodies are capped; every malformed request
+///     gets a 4xx answer with a JSON error; POSTs must be JSON (a
+///     cross-site form cannot send one without a CORS preflight, which is
+///     never granted) and, on a loopback bind, the Host header must name
+///     the loopback (no DNS rebinding).
+///
+//===----------------------------------------------------------------------===//
+
+#include "Commands.h"
+
+#include "shaderjit/Engine.h"
+#include "shaderjit/Image.h"
+#include "shaderjit/Scene.h"
+#include "shaderjit/Session.h"
+#include "shaderjit/Shader.h"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cctype>
+#include <csignal>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+namespace shaderjit {
+namespace tool {
+
+namespace {
+
+#include "ViewerWeb.inc"
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+double msSince(Clock::time_point T0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - T0).count();
+}
+
+//===----------------------------------------------------------------------===//
+// 8-bit sRGB, exactly as writeImage writes a PNG
+//===----------------------------------------------------------------------===//
+
+/// writeImage's transfer curve: lib/Render/ImageIO.cpp's encodeSRGB, copied
+/// expression for expression (the viewer test compares the page's pixels
+/// with `shaderjit render`'s PNG).
+uint8_t referenceSRGB(float V) {
+  if (!(V > 0))
+    return 0;
+  if (V >= 1)
+    return 255;
+  double E = V <= 0.0031308 ? 12.92 * V : 1.055 * std::pow(V, 1 / 2.4) - 0.055;
+  return uint8_t(std::lround(E * 255));
+}
+
+/// referenceSRGB without the pow: the floats in (0, 1) are cut into buckets
+/// by their upper 16 bits (128 mantissa steps of one binade each, finer than
+/// the distance between two codes anywhere on the curve), and each bucket
+/// holds its first code and the bits of the first float that rounds to the
+/// next. The thresholds are found by bisection on referenceSRGB itself, so
+/// the table agrees with it exactly wherever the curve is monotonic; a
+/// bucket where it is not (or that spans two steps) calls referenceSRGB.
+class SRGBEncoder {
+public:
+  SRGBEncoder() {
+    Buckets.resize(NumBuckets);
+    for (uint32_t B = 0; B < NumBuckets; ++B) {
+      uint32_t First = std::max<uint32_t>(B << 16, 1), Last = (B << 16) | 0xFFFF;
+      uint8_t Lo = refBits(First), Hi = refBits(Last);
+      Bucket &E = Buckets[B];
+      E.Base = Lo;
+      if (Hi == Lo)
+        continue;
+      if (Hi != Lo + 1) {
+        E.Exact = true;
+        continue;
+      }
+      uint32_t L = First, H = Last; // refBits(L) == Lo, refBits(H) == Hi
+      while (H - L > 1) {
+        uint32_t M = L + (H - L) / 2;
+        uint8_t C = refBits(M);
+        if (C != Lo && C != Hi) {
+          E.Exact = true;
+          break;
+        }
+        (C == Hi ? H : L) = M;
+      }
+      E.Threshold = H;
+    }
+    // A sampled cross-check: any disagreement (a non-monotonic bucket)
+    // sends that bucket to referenceSRGB.
+    for (uint32_t U = 1; U < 0x3F800000u; U += 7919) {
+      float V;
+      std::memcpy(&V, &U, 4);
+      if ((*this)(V) != referenceSRGB(V))
+        Buckets[U >> 16].Exact = true;
+    }
+  }
+
+  uint8_t operator()(float V) const {
+    uint32_t U;
+    std::memcpy(&U, &V, 4);
+    if (U - 1 < 0x3F7FFFFFu) { // 0 < V < 1
+      const Bucket &E = Buckets[U >> 16];
+      if (E.Exact)
+        return referenceSRGB(V);
+      return uint8_t(E.Base + (U >= E.Threshold));
+    }
+    // V >= 1 (up to +inf) is white; zero, negatives and NaNs are black.
+    return U >= 0x3F800000u && U <= 0x7F800000u ? 255 : 0;
+  }
+
+  /// Encodes the pixels Indices of Img into RGBA (4 bytes a pixel, opaque).
+  void encode(const Image &Img, const std::vector<uint32_t> &Indices,
+              std::vector<uint8_t> &RGBA) const {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, Indices.size(), 16384),
+                      [&](const tbb::blocked_range<size_t> &R) {
+                        for (size_t K = R.begin(); K != R.end(); ++K)
+                          encodePixel(Img, Indices[K], RGBA);
+                      });
+  }
+  void encodeAll(const Image &Img, std::vector<uint8_t> &RGBA) const {
+    size_t N = size_t(Img.Width) * Img.Height;
+    RGBA.resize(N * 4);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 16384),
+                      [&](const tbb::blocked_range<size_t> &R) {
+                        for (size_t K = R.begin(); K != R.end(); ++K)
+                          encodePixel(Img, uint32_t(K), RGBA);
+                      });
+  }
+
+private:
+  static constexpr uint32_t NumBuckets = 0x3F80; // (bits of 1.0f) >> 16
+  struct Bucket {
+    uint32_t Threshold = 0xFFFFFFFFu;
+    uint8_t Base = 0;
+    bool Exact = false;
+  };
+  std::vector<Bucket> Buckets;
+
+  static uint8_t refBits(uint32_t U) {
+    float V;
+    std::memcpy(&V, &U, 4);
+    return referenceSRGB(V);
+  }
+  void encodePixel(const Image &Img, uint32_t K,
+                   std::vector<uint8_t> &RGBA) const {
+    const float *Px = &Img.RGB[size_t(K) * 3];
+    uint8_t *Out = &RGBA[size_t(K) * 4];
+    Out[0] = (*this)(Px[0]);
+    Out[1] = (*this)(Px[1]);
+    Out[2] = (*this)(Px[2]);
+    Out[3] = 255;
+  }
+};
+
+//===----------------------------------------------------------------------===//
+// Errors and request parsing
+//===----------------------------------------------------------------------===//
+
+/// Thrown by handlers; answered as {"error": Message, "diagnostics": [...]}.
+struct HttpError {
+  int Code;
+  std::string Message;
+  std::vector<std::string> Diagnostics;
+};
+
+[[noreturn]] void raise(int Code, std::string Message,
+                        std::vector<std::string> Diagnostics = {}) {
+  throw HttpError{Code, std::move(Message), std::move(Diagnostics)};
+}
+
+std::vector<std::string> diagnosticLines(const std::vector<Diagnostic> &D) {
+  std::vector<std::string> Lines;
+  for (const Diagnostic &X : D)
+    Lines.push_back(X.str());
+  return Lines;
+}
+
+/// A short, printable excerpt of untrusted text for error messages.
+std::string quote(const std::string &S) {
+  std::string Out;
+  for (char C : S.substr(0, 64))
+    Out += (C >= 0x20 && C < 0x7F) ? C : '?';
+  return "'" + Out + (S.size() > 64 ? "...'" : "'");
+}
+
+constexpr size_t MaxBody = 64 * 1024;
+constexpr int MaxNesting = 16;
+constexpr int MaxSide = 4096;
+constexpr size_t MaxViewerPixels = size_t(3840) * 2160;
+
+json parseBody(const httplib::Request &Q) {
+  // Deeply nested input is refused before the parser sees it.
+  int Depth = 0;
+  bool InString = false, Escape = false;
+  for (char C : Q.body) {
+    if (InString) {
+      if (Escape)
+        Escape = false;
+      else if (C == '\\')
+        Escape = true;
+      else if (C == '"')
+        InString = false;
+    } else if (C == '"') {
+      InString = true;
+    } else if (C == '[' || C == '{') {
+      if (++Depth > MaxNesting)
+        raise(400, "the body nests deeper than " + std::to_string(MaxNesting));
+    } else if (C == ']' || C == '}') {
+      --Depth;
+    }
+  }
+  json J = json::parse(Q.body, nullptr, /*allow_exceptions=*/false);
+  if (J.is_discarded())
+    raise(400, "the body is not valid JSON");
+  if (!J.is_object())
+    raise(400, "the body must be a JSON object");
+  return J;
+}
+
+std::string getString(const json &J, const char *Key, size_t MaxLength) {
+  auto It = J.find(Key);
+  if (It == J.end() || !It->is_string())
+    raise(400, std::string("\"") + Key + "\" must be a string");
+  const std::string &S = It->get_ref<const std::string &>();
+  if (S.empty() || S.size() > MaxLength)
+    raise(400, std::string("\"") + Key + "\" must have 1 to " +
+                   std::to_string(MaxLength) + " characters");
+  return S;
+}
+
+long long getInteger(const json &J, const char *Key, long long Lo,
+                     long long Hi) {
+  auto It = J.find(Key);
+  if (It == J.end() || !It->is_number())
+    raise(400, std::string("\"") + Key + "\" must be a number");
+  double D = It->get<double>();
+  if (!(D >= double(Lo) && D <= double(Hi)) || D != std::floor(D))
+    raise(400, std::string("\"") + Key + "\" must be an integer in [" +
+                   std::to_string(Lo) + ", " + std::to_string(Hi) + "]");
+  return (long long)D;
+}
+
+void checkSize(long long W, long long H) {
+  if (size_t(W) * size_t(H) > MaxViewerPixels)
+    raise(400, "the viewer's largest image is 3840x2160 pixels; " +
+                   std::to_string(W) + "x" + std::to_string(H) + " is more");
+}
+
+//===----------------------------------------------------------------------===//
+// Shaders: the shipped ones and the *.c files of one folder
+//===----------------------------------------------------------------------===//
+
+class ShaderCatalog {
+public:
+  explicit ShaderCatalog(std::string Folder) {
+    std::error_code EC;
+    if (!Folder.empty())
+      Root = fs::canonical(Folder, EC);
+    if (EC)
+      Root.clear();
+  }
+  const fs::path &folder() const { return Root; }
+
+  /// Choices as {id, label}: "shipped:NAME", then "file:NAME.c".
+  json list() const {
+    json Out = json::array();
+    for (const std::string &N : Shader::shippedNames())
+      Out.push_back({{"id", "shipped:" + N}, {"label", N + " (shipped)"}});
+    std::vector<std::string> Files;
+    std::error_code EC;
+    if (!Root.empty())
+      for (fs::directory_iterator It(Root, EC), End; !EC && It != End;
+           It.increment(EC)) {
+        std::string Name = It->path().filename().string();
+        if (Name.size() > 2 && Name.compare(Name.size() - 2, 2, ".c") == 0 &&
+            validName(Name).empty() && !resolve(Name).empty())
+          Files.push_back(Name);
+        if (Files.size() >= 1000)
+          break;
+      }
+    std::sort(Files.begin(), Files.end());
+    for (const std::string &N : Files)
+      Out.push_back({{"id", "file:" + N}, {"label", N}});
+    return Out;
+  }
+
+  /// Compiles the shader an id names; on bad input an HttpError, on a
+  /// shader that does not compile the diagnostics.
+  Result<std::shared_ptr<const Shader>> load(const std::string &Id,
+                                             std::string &Label) const {
+    if (Id.rfind("shipped:", 0) == 0) {
+      std::string Name = Id.substr(8);
+      auto Src = Shader::shippedSource(Name);
+      if (!Src)
+        raise(404, "no shipped shader named " + quote(Name));
+      Label = Name + " (shipped)";
+      return Shader::compileSource(*Src, Name + ".c");
+    }
+    if (Id.rfind("file:", 0) != 0)
+      raise(400, "a shader id is \"shipped:NAME\" or \"file:NAME.c\", not " +
+                     quote(Id));
+    std::string Name = Id.substr(5);
+    std::string Why = validName(Name);
+    if (!Why.empty())
+      raise(400, "shader " + quote(Name) + ": " + Why);
+    if (Root.empty())
+      raise(404, "no shader folder: the scene is the built-in one; start "
+                 "`shaderjit serve` with --shaders DIR to open files");
+    fs::path P = resolve(Name);
+    if (P.empty()) {
+      std::error_code EC;
+      if (fs::exists(fs::symlink_status(Root / Name, EC)))
+        raise(403, "shader " + quote(Name) +
+                       " is not a regular file inside the shader folder");
+      raise(404, "no shader " + quote(Name) + " in the shader folder");
+    }
+    std::ifstream In(P, std::ios::binary);
+    std::ostringstream Text;
+    Text << In.rdbuf();
+    if (!In && !In.eof())
+      raise(500, "cannot read shader " + quote(Name));
+    if (Text.str().size() > MaxShaderBytes)
+      raise(413, "shader " + quote(Name) + " is larger than 1 MiB");
+    Label = Name;
+    return Shader::compileSource(Text.str(), Name);
+  }
+
+private:
+  static constexpr size_t MaxShaderBytes = 1 << 20;
+  fs::path Root;
+
+  /// Empty when Name is a plain file name ending in .c; else why not.
+  static std::string validName(const std::string &Name) {
+    if (Name.empty() || Name.size() > 255)
+      return "a file name has 1 to 255 characters";
+    if (Name[0] == '/')
+      return "absolute paths are not allowed";
+    if (Name.find("..") != std::string::npos)
+      return "'..' is not allowed";
+    for (char C : Name)
+      if (!(std::isalnum((unsigned char)C) || C == '_' || C == '-' ||
+            C == '.' || C == '+'))
+        return C == '/' || C == '\\'
+                   ? "only files directly in the shader folder can be opened"
+                   : "a file name may hold letters, digits and _ - . + only";
+    if (Name[0] == '.')
+      return "hidden files are not shaders";
+    if (Name.size() < 3 || Name.compare(Name.size() - 2, 2, ".c") != 0)
+      return "a shader file name ends in .c";
+    return "";
+  }
+  /// The canonical path of Root/Name when it is a regular file whose real
+  /// location is directly in Root (a symlink may not lead out); else empty.
+  fs::path resolve(const std::string &Name) const {
+    std::error_code EC;
+    fs::path P = fs::canonical(Root / Name, EC);
+    if (EC || P.parent_path() != Root || !fs::is_regular_file(P, EC) || EC)
+      return {};
+    return P;
+  }
+};
+
+//===----------------------------------------------------------------------===//
+// Viewer sessions
+//===----------------------------------------------------------------------===//
+
+struct Rect {
+  int X = 0, Y = 0, W = 0, H = 0;
+};
+
+/// One tab's state: a shaderjit::Session and what the page needs besides.
+struct ViewerSession {
+  std::mutex M; ///< held for every request on the session
+  std::string Id;
+  std::unique_ptr<Session> S;
+  /// What resetValues restores (the scene's values; a newly opened
+  /// shader's defaults), and each object's shader label.
+  std::vector<ObjectShading> Initial;
+  std::vector<std::string> Labels;
+  /// The whole image in 8-bit sRGB (RGBA), kept current object by object.
+  std::vector<uint8_t> RGBA;
+  int Selected = -1;
+  std::vector<uint32_t> SelPixels;
+  Rect SelRect;
+  /// The unspecialized shader's time on the selected object, measured on
+  /// selection and on every frame it shades.
+  double OriginalMs = 0;
+  bool SpecFailed = false;
+  std::vector<std::string> SpecDiagnostics;
+  uint64_t Updates = 0;
+};
+
+class Viewer {
+public:
+  Viewer(Scene Sc, std::vector<ObjectShading> Shading, std::string SceneName,
+         std::string ShaderFolder, int Width, int Height, size_t MaxSessions)
+      : Sc(std::move(Sc)), Shading(std::move(Shading)),
+        SceneName(std::move(SceneName)), Catalog(std::move(ShaderFolder)),
+        DefaultW(Width), DefaultH(Height), MaxSessions(MaxSessions) {
+    for (const SceneObject &O : this->Sc.Objects)
+      SceneLabels.push_back(O.Shader);
+  }
+
+  void install(httplib::Server &Svr, bool LoopbackOnly);
+  const ShaderCatalog &catalog() const { return Catalog; }
+
+private:
+  Scene Sc;
+  std::vector<ObjectShading> Shading;
+  std::vector<std::string> SceneLabels;
+  std::string SceneName;
+  ShaderCatalog Catalog;
+  int DefaultW, DefaultH;
+  size_t MaxSessions;
+  SRGBEncoder Encoder;
+  Engine E; ///< declared before the sessions, so it outlives them
+
+  std::mutex TableMutex;
+  std::map<std::string, std::pair<uint64_t, std::shared_ptr<ViewerSession>>>
+      Sessions; ///< id -> (last use, session)
+  uint64_t UseClock = 0;
+  std::mutex CreateMutex; ///< one G-buffer render at a time
+  std::mt19937_64 Random{std::random_device{}()};
+
+  std::shared_ptr<ViewerSession> find(const json &Body);
+  std::shared_ptr<ViewerSession> create(int W, int H);
+
+  void rebuild(ViewerSession &V, GBuffer G, std::vector<ObjectShading> Init,
+               const std::vector<std::vector<double>> &Current,
+               std::vector<std::string> Labels, int Select,
+               const std::vector<std::string> &Params);
+  void select(ViewerSession &V, int K);
+  json state(const ViewerSession &V) const;
+  json describeObject(const ViewerSession &V, size_t K) const;
+  json frameHeader(const ViewerSession &V, double StartMs) const;
+  void sendFrame(const ViewerSession &V, json Header, Rect R,
+                 httplib::Response &Res) const;
+  size_t selectedIndex(const ViewerSession &V) const {
+    if (V.Selected < 0)
+      raise(409, "select an object first");
+    return size_t(V.Selected);
+  }
+
+  void handleSession(const json &B, httplib::Response &Res);
+  void handleState(const json &B, httplib::Response &Res);
+  void handleFrame(const json &B, httplib::Response &Res);
+  void handleIds(const json &B, httplib::Response &Res);
+  void handleSelect(const json &B, httplib::Response &Res);
+  void handleUpdate(const json &B, httplib::Response &Res);
+  void handleReset(const json &B, httplib::Response &Res);
+  void handleResize(const json &B, httplib::Response &Res);
+  void handleShader(const json &B, httplib::Response &Res);
+};
+
+std::shared_ptr<ViewerSession> Viewer::find(const json &Body) {
+  std::string Id = getString(Body, "session", 64);
+  std::lock_guard<std::mutex> L(TableMutex);
+  auto It = Sessions.find(Id);
+  if (It == Sessions.end())
+    raise(404, "unknown session " + quote(Id) +
+                   " (expired or never created); POST /api/session makes one");
+  It->second.first = ++UseClock;
+  return It->second.second;
+}
+
+std::shared_ptr<ViewerSession> Viewer::create(int W, int H) {
+  auto V = std::make_shared<ViewerSession>();
+  {
+    std::lock_guard<std::mutex> L(CreateMutex);
+    auto G = renderGBuffer(Sc, W, H);
+    if (!G)
+      raise(400, "cannot render the G-buffer", diagnosticLines(G.diagnostics()));
+    rebuild(*V, G.take(), Shading, {}, SceneLabels, -1, {});
+  }
+  std::shared_ptr<ViewerSession> Evicted;
+  std::lock_guard<std::mutex> L(TableMutex);
+  char Buf[33];
+  snprintf(Buf, sizeof(Buf), "%016llx%016llx", (unsigned long long)Random(),
+           (unsigned long long)Random());
+  V->Id = Buf;
+  if (Sessions.size() >= MaxSessions) {
+    auto Oldest = std::min_element(
+        Sessions.begin(), Sessions.end(), [](const auto &A, const auto &B) {
+          return A.second.first < B.second.first;
+        });
+    Evicted = std::move(Oldest->second.second);
+    Sessions.erase(Oldest);
+  }
+  Sessions[V->Id] = {++UseClock, V};
+  return V;
+  // Evicted (if any) is destroyed after the table's lock is released.
+}
+
+/// Replaces V's session by one over G shaded by Init, then restores the
+/// Current values (objects whose list is empty keep Init's), the selection
+/// and the parameter set.
+void Viewer::rebuild(ViewerSession &V, GBuffer G,
+                     std::vector<ObjectShading> Init,
+                     const std::vector<std::vector<double>> &Current,
+                     std::vector<std::string> Labels, int Select,
+                     const std::vector<std::string> &Params) {
+  auto S = std::make_unique<Session>(E, std::move(G), Init);
+  Status St = S->renderAll();
+  if (!St)
+    raise(500, "cannot shade the scene", diagnosticLines(St.diagnostics()));
+  for (size_t K = 0; K < Current.size() && K < Init.size(); ++K) {
+    if (Current[K].empty() || Current[K] == Init[K].Params)
+      continue;
+    std::vector<std::pair<std::string, double>> Named;
+    const auto &Ps = Init[K].Program->params();
+    for (size_t I = 0; I < Ps.size() && I < Current[K].size(); ++I)
+      Named.push_back({Ps[I].Name, Current[K][I]});
+    Status A = S->selectObject(K);
+    if (A)
+      A = S->setValues(Named);
+    if (!A)
+      raise(500, "cannot restore the values of '" + Init[K].Name + "'",
+            diagnosticLines(A.diagnostics()));
+  }
+  V.S = std::move(S);
+  V.Initial = std::move(Init);
+  V.Labels = std::move(Labels);
+  Encoder.encodeAll(V.S->image(), V.RGBA);
+  V.Selected = -1;
+  V.SelPixels.clear();
+  V.SelRect = {};
+  if (Select >= 0) {
+    select(V, Select);
+    if (!Params.empty()) {
+      Status P = V.S->selectParams(Params);
+      if (!P)
+        raise(500, "cannot specialize", diagnosticLines(P.diagnostics()));
+    }
+  }
+}
+
+/// Selects object K: its pixels and bounding rectangle, and one frame of
+/// the unspecialized shader to time it (the image does not change).
+void Viewer::select(ViewerSession &V, int K) {
+  Status St = V.S->selectObject(size_t(K));
+  if (!St)
+    raise(404, St.diagnostics().empty() ? "no such object"
+                                        : St.diagnostics()[0].Message);
+  V.Selected = K;
+  V.SpecFailed = false;
+  V.SpecDiagnostics.clear();
+  const GBuffer &G = V.S->gbuffer();
+  V.SelPixels.clear();
+  int X0 = G.Width, Y0 = G.Height, X1 = -1, Y1 = -1;
+  for (int J = 0; J < G.Height; ++J)
+    for (int I = 0; I < G.Width; ++I) {
+      uint32_t Idx = uint32_t(J) * G.Width + I;
+      if (G.ObjectId[Idx] != uint32_t(K + 1))
+        continue;
+      V.SelPixels.push_back(Idx);
+      X0 = std::min(X0, I), X1 = std::max(X1, I);
+      Y0 = std::min(Y0, J), Y1 = std::max(Y1, J);
+    }
+  V.SelRect = X1 < 0 ? Rect{} : Rect{X0, Y0, X1 - X0 + 1, Y1 - Y0 + 1};
+  St = V.S->reshade();
+  if (!St)
+    raise(500, "cannot shade '" + V.S->objects()[K].Name + "'",
+          diagnosticLines(St.diagnostics()));
+  V.OriginalMs = V.S->lastFrame().ShadeSeconds * 1e3;
+}
+
+json Viewer::describeObject(const ViewerSession &V, size_t K) const {
+  const ObjectShading &O = V.S->objects()[K];
+  json Params = json::array();
+  for (const ParamInfo &P : O.Program->params()) {
+    bool Int = P.Type == ParamInfo::Kind::Int;
+    // Without a declared range the slider spans the default +- 1, as
+    // `shaderjit demo` does.
+    Params.push_back({{"name", P.Name},
+                      {"type", Int ? "int" : "double"},
+                      {"default", P.Default},
+                      {"min", P.HasRange ? P.Min : P.Default - 1},
+                      {"max", P.HasRange ? P.Max : P.Default + 1},
+                      {"hasRange", P.HasRange}});
+  }
+  return {{"index", K},
+          {"name", O.Name},
+          {"shader", V.Labels[K]},
+          {"function", O.Program->name()},
+          {"params", Params},
+          {"values", O.Params},
+          {"initial", V.Initial[K].Params}};
+}
+
+json Viewer::state(const ViewerSession &V) const {
+  const GBuffer &G = V.S->gbuffer();
+  json Objects = json::array();
+  for (size_t K = 0; K < V.S->objects().size(); ++K)
+    Objects.push_back(describeObject(V, K));
+  bool Compiling = !V.S->selectedParams().empty() && !V.S->specialization() &&
+                   !V.SpecFailed;
+  return {{"session", V.Id},
+          {"scene", SceneName},
+          {"width", G.Width},
+          {"height", G.Height},
+          {"objects", Objects},
+          {"selected", V.Selected < 0 ? json(nullptr) : json(V.Selected)},
+          {"params", V.Selected < 0 ? json::array()
+                                    : json(V.S->selectedParams())},
+          {"compiling", V.Selected >= 0 && Compiling},
+          {"originalMs", V.OriginalMs},
+          {"shaders", Catalog.list()},
+          {"shaderFolder", Catalog.folder().empty() ? json(nullptr)
+                                                    : json(Catalog.folder()
+                                                               .filename()
+                                                               .string())},
+          {"maxSessions", MaxSessions}};
+}
+
+json Viewer::frameHeader(const ViewerSession &V, double StartMs) const {
+  const FrameStats &F = V.S->lastFrame();
+  double ShadeMs = F.ShadeSeconds * 1e3;
+  bool Compiling = !V.S->selectedParams().empty() && !V.S->specialization() &&
+                   !V.SpecFailed;
+  json H = {{"object", V.Selected},
+            {"values", V.Selected < 0
+                           ? json::array()
+                           : json(V.S->objects()[V.Selected].Params)},
+            {"params", V.S->selectedParams()},
+            {"compiling", Compiling},
+            {"specialized", F.Specialized},
+            {"ranLoader", F.RanLoader},
+            {"loaderMs", F.LoaderSeconds * 1e3},
+            {"shadeMs", ShadeMs},
+            {"originalMs", V.OriginalMs},
+            {"ratio", F.Specialized && ShadeMs > 0 ? json(V.OriginalMs / ShadeMs)
+                                                   : json(nullptr)},
+            {"bytesPerPixel", F.BytesPerPixel},
+            {"pixels", F.Pixels},
+            {"update", V.Updates},
+            {"serverMs", StartMs}};
+  if (auto Spec = V.S->specialization())
+    if (Spec->info().Unspecialized)
+      H["unspecializedReason"] = Spec->info().Reason;
+  if (V.SpecFailed)
+    H["diagnostics"] = V.SpecDiagnostics;
+  return H;
+}
+
+/// Answers a binary frame: u32 (little-endian) header length, the JSON
+/// header with the rectangle, then its RGBA8 pixels row by row.
+void Viewer::sendFrame(const ViewerSession &V, json Header, Rect R,
+                       httplib::Response &Res) const {
+  const GBuffer &G = V.S->gbuffer();
+  Header["x"] = R.X;
+  Header["y"] = R.Y;
+  Header["w"] = R.W;
+  Header["h"] = R.H;
+  Header["width"] = G.Width;
+  Header["height"] = G.Height;
+  Header["format"] = "rgba8";
+  std::string H = Header.dump();
+  std::string Body;
+  Body.resize(4 + H.size() + size_t(R.W) * R.H * 4);
+  uint32_t N = uint32_t(H.size());
+  for (int K = 0; K < 4; ++K)
+    Body[K] = char((N >> (8 * K)) & 0xFF);
+  std::memcpy(&Body[4], H.data(), H.size());
+  char *Out = &Body[4 + H.size()];
+  for (int Y = 0; Y < R.H; ++Y)
+    std::memcpy(Out + size_t(Y) * R.W * 4,
+                &V.RGBA[(size_t(R.Y + Y) * G.Width + R.X) * 4],
+                size_t(R.W) * 4);
+  Res.set_header("Cache-Control", "no-store");
+  Res.body = std::move(Body);
+  Res.set_header("Content-Type", "application/octet-stream");
+}
+
+//===----------------------------------------------------------------------===//
+// Handlers
+//===----------------------------------------------------------------------===//
+
+void sendJson(httplib::Response &Res, const json &J, int Code = 200) {
+  Res.status = Code;
+  Res.set_header("Cache-Control", "no-store");
+  Res.set_content(J.dump(), "application/json");
+}
+
+void Viewer::handleSession(const json &B, httplib::Response &Res) {
+  // A tab that reloads keeps its session while it lives.
+  if (auto It = B.find("session"); It != B.end() && It->is_string()) {
+    std::shared_ptr<ViewerSession> V;
+    {
+      std::lock_guard<std::mutex> L(TableMutex);
+      auto S = Sessions.find(It->get<std::string>());
+      if (S != Sessions.end()) {
+        S->second.first = ++UseClock;
+        V = S->second.second;
+      }
+    }
+    if (V) {
+      std::lock_guard<std::mutex> L(V->M);
+      return sendJson(Res, state(*V));
+    }
+  }
+  int W = DefaultW, H = DefaultH;
+  if (B.contains("width") || B.contains("height")) {
+    W = int(getInteger(B, "width", 1, MaxSide));
+    H = int(getInteger(B, "height", 1, MaxSide));
+    checkSize(W, H);
+  }
+  auto V = create(W, H);
+  std::lock_guard<std::mutex> L(V->M);
+  sendJson(Res, state(*V));
+}
+
+void Viewer::handleState(const json &B, httplib::Response &Res) {
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  sendJson(Res, state(*V));
+}
+
+void Viewer::handleFrame(const json &B, httplib::Response &Res) {
+  auto T0 = Clock::now();
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  const GBuffer &G = V->S->gbuffer();
+  sendFrame(*V, frameHeader(*V, msSince(T0)), Rect{0, 0, G.Width, G.Height},
+            Res);
+}
+
+/// The object id of every pixel (0: none, k: object k-1), one byte a pixel
+/// for up to 255 objects, else two (little-endian): the page draws the
+/// selected object's outline from it.
+void Viewer::handleIds(const json &B, httplib::Response &Res) {
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  const GBuffer &G = V->S->gbuffer();
+  unsigned Bytes = G.Objects.size() < 256 ? 1 : 2;
+  std::string H = json{{"width", G.Width}, {"height", G.Height},
+                       {"bytes", Bytes}}.dump();
+  std::string Body(4 + H.size() + G.pixelCount() * Bytes, '\0');
+  uint32_t N = uint32_t(H.size());
+  for (int K = 0; K < 4; ++K)
+    Body[K] = char((N >> (8 * K)) & 0xFF);
+  std::memcpy(&Body[4], H.data(), H.size());
+  char *Out = &Body[4 + H.size()];
+  for (size_t K = 0; K < G.pixelCount(); ++K) {
+    uint32_t Id = std::min<uint32_t>(G.ObjectId[K], 65535);
+    Out[K * Bytes] = char(Id & 0xFF);
+    if (Bytes == 2)
+      Out[K * 2 + 1] = char(Id >> 8);
+  }
+  Res.set_header("Cache-Control", "no-store");
+  Res.body = std::move(Body);
+  Res.set_header("Content-Type", "application/octet-stream");
+}
+
+void Viewer::handleSelect(const json &B, httplib::Response &Res) {
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  int K = -1;
+  if (B.contains("object")) {
+    const json &O = B["object"];
+    if (O.is_string()) {
+      const std::string &Name = O.get_ref<const std::string &>();
+      for (size_t I = 0; I < V->S->objects().size(); ++I)
+        if (V->S->objects()[I].Name == Name)
+          K = int(I);
+      if (K < 0)
+        raise(404, "no object named " + quote(Name));
+    } else {
+      K = int(getInteger(B, "object", 0, 1 << 30));
+      if (size_t(K) >= V->S->objects().size())
+        raise(404, "no object " + std::to_string(K) + " (the scene has " +
+                       std::to_string(V->S->objects().size()) + ")");
+    }
+  } else {
+    const GBuffer &G = V->S->gbuffer();
+    int X = int(getInteger(B, "x", 0, G.Width - 1));
+    int Y = int(getInteger(B, "y", 0, G.Height - 1));
+    K = V->S->objectAt(X, Y);
+    if (K < 0) {
+      // A click on the background deselects.
+      V->Selected = -1;
+      return sendJson(Res, state(*V));
+    }
+  }
+  select(*V, K);
+  sendJson(Res, state(*V));
+}
+
+/// {session, params?: [names], values?: {name: number}, reshade?: bool}:
+/// switches the parameter set when it differs (Session::selectParams; the
+/// compile runs in the background), sets the values (the reader, or the
+/// unspecialized shader while compiling, reshades the object) and answers
+/// the object's rectangle; with neither values nor reshade, a frame with an
+/// empty rectangle that only reports the state.
+void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
+  auto T0 = Clock::now();
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  size_t K = selectedIndex(*V);
+  const ObjectShading &O = V->S->objects()[K];
+  const Shader &Sh = *O.Program;
+
+  if (B.contains("params")) {
+    const json &P = B["params"];
+    if (!P.is_array() || P.empty() || P.size() > 64)
+      raise(400, "\"params\" must be a list of 1 to 64 parameter names");
+    std::vector<std::string> Names;
+    for (const json &N : P) {
+      if (!N.is_string())
+        raise(400, "\"params\" must hold strings");
+      if (Sh.findParam(N.get<std::string>()) < 0)
+        raise(404, "shader '" + Sh.name() + "' has no control parameter " +
+                       quote(N.get<std::string>()));
+      Names.push_back(N.get<std::string>());
+    }
+    std::sort(Names.begin(), Names.end());
+    Names.erase(std::unique(Names.begin(), Names.end()), Names.end());
+    if (Names != V->S->selectedParams()) {
+      Status St = V->S->selectParams(Names);
+      if (!St)
+        raise(400, "cannot specialize", diagnosticLines(St.diagnostics()));
+      V->SpecFailed = false;
+      V->SpecDiagnostics.clear();
+    }
+  }
+
+  std::vector<std::pair<std::string, double>> Values;
+  if (B.contains("values")) {
+    const json &Vs = B["values"];
+    if (!Vs.is_object() || Vs.size() > 64)
+      raise(400, "\"values\" must be an object of at most 64 name: number");
+    std::vector<double> New = O.Params;
+    for (const auto &[Name, Value] : Vs.items()) {
+      int I = Sh.findParam(Name);
+      if (I < 0)
+        raise(404, "shader '" + Sh.name() + "' has no control parameter " +
+                       quote(Name));
+      if (!Value.is_number())
+        raise(400, "the value of '" + Name + "' must be a number");
+      New[I] = Value.get<double>();
+      Values.push_back({Name, New[I]});
+    }
+    Status Ok = checkParamValues(Sh, New);
+    if (!Ok)
+      raise(400, "bad parameter value", diagnosticLines(Ok.diagnostics()));
+  }
+  bool Reshade = false;
+  if (B.contains("reshade")) {
+    if (!B["reshade"].is_boolean())
+      raise(400, "\"reshade\" must be true or false");
+    Reshade = B["reshade"].get<bool>();
+  }
+
+  if (Values.empty() && !Reshade)
+    return sendFrame(*V, frameHeader(*V, msSince(T0)), Rect{}, Res);
+
+  // The values were checked above, so a failure here is the background
+  // compile's: it is reported once, and the unspecialized shader serves on.
+  Status St = Values.empty() ? V->S->reshade() : V->S->setValues(Values);
+  if (!St) {
+    V->SpecFailed = true;
+    V->SpecDiagnostics = diagnosticLines(St.diagnostics());
+    St = V->S->reshade();
+    if (!St)
+      raise(500, "cannot shade", diagnosticLines(St.diagnostics()));
+  }
+  ++V->Updates;
+  if (!V->S->lastFrame().Specialized)
+    V->OriginalMs = V->S->lastFrame().ShadeSeconds * 1e3;
+  Encoder.encode(V->S->image(), V->SelPixels, V->RGBA);
+  sendFrame(*V, frameHeader(*V, msSince(T0)), V->SelRect, Res);
+}
+
+void Viewer::handleReset(const json &B, httplib::Response &Res) {
+  auto T0 = Clock::now();
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  selectedIndex(*V);
+  Status St = V->S->resetValues();
+  if (!St) {
+    V->SpecFailed = true;
+    V->SpecDiagnostics = diagnosticLines(St.diagnostics());
+    St = V->S->reshade();
+    if (!St)
+      raise(500, "cannot shade", diagnosticLines(St.diagnostics()));
+  }
+  ++V->Updates;
+  if (!V->S->lastFrame().Specialized)
+    V->OriginalMs = V->S->lastFrame().ShadeSeconds * 1e3;
+  Encoder.encode(V->S->image(), V->SelPixels, V->RGBA);
+  sendFrame(*V, frameHeader(*V, msSince(T0)), V->SelRect, Res);
+}
+
+/// {session, width, height}: a new G-buffer at that size (a new Session),
+/// keeping every object's shader and values, the selection and the set.
+void Viewer::handleResize(const json &B, httplib::Response &Res) {
+  int W = int(getInteger(B, "width", 1, MaxSide));
+  int H = int(getInteger(B, "height", 1, MaxSide));
+  checkSize(W, H);
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  Result<GBuffer> G = [&] {
+    std::lock_guard<std::mutex> C(CreateMutex);
+    return renderGBuffer(Sc, W, H);
+  }();
+  if (!G)
+    raise(400, "cannot render the G-buffer", diagnosticLines(G.diagnostics()));
+  std::vector<std::vector<double>> Current;
+  for (const ObjectShading &O : V->S->objects())
+    Current.push_back(O.Params);
+  std::vector<std::string> Params =
+      V->Selected >= 0 ? V->S->selectedParams() : std::vector<std::string>{};
+  rebuild(*V, G.take(), V->Initial, Current, V->Labels, V->Selected, Params);
+  sendJson(Res, state(*V));
+}
+
+/// {session, object, shader}: opens another shader on an object (its values
+/// start at the shader's defaults). A shader that does not compile is
+/// answered 422 with its diagnostics, and nothing changes.
+void Viewer::handleShader(const json &B, httplib::Response &Res) {
+  std::string Id = getString(B, "shader", 300);
+  auto V = find(B);
+  std::lock_guard<std::mutex> L(V->M);
+  int K = int(getInteger(B, "object", 0, 1 << 30));
+  if (size_t(K) >= V->S->objects().size())
+    raise(404, "no object " + std::to_string(K));
+  std::string Label;
+  auto Sh = Catalog.load(Id, Label);
+  if (!Sh)
+    raise(422, Label.empty() ? "the shader does not compile"
+                             : Label + " does not compile",
+          diagnosticLines(Sh.diagnostics()));
+  std::vector<ObjectShading> Init = V->Initial;
+  std::vector<std::vector<double>> Current;
+  for (const ObjectShading &O : V->S->objects())
+    Current.push_back(O.Params);
+  Init[K].Program = *Sh;
+  Init[K].Params = (*Sh)->defaultValues();
+  Current[K].clear();
+  std::vector<std::string> Labels = V->Labels;
+  Labels[K] = Label;
+  rebuild(*V, GBuffer(V->S->gbuffer()), std::move(Init), Current,
+          std::move(Labels), K, {});
+  json J = state(*V);
+  J["warnings"] = diagnosticLines((*Sh)->warnings());
+  sendJson(Res, J);
+}
+
+bool isLoopbackHost(const std::string &Host) {
+  std::string Name = Host;
+  if (!Name.empty() && Name[0] == '[') {
+    size_t End = Name.find(']');
+    Name = End == std::string::npos ? Name : Name.substr(0, End + 1);
+  } else if (size_t Colon = Name.find(':'); Colon != std::string::npos) {
+    Name = Name.substr(0, Colon);
+  }
+  return Name == "127.0.0.1" || Name == "localhost" || Name == "[::1]";
+}
+
+std::string mimeType(const std::string &Path) {
+  auto Ends = [&](const char *Ext) {
+    size_t N = std::strlen(Ext);
+    return Path.size() >= N && Path.compare(Path.size() - N, N, Ext) == 0;
+  };
+  if (Ends(".html"))
+    return "text/html; charset=utf-8";
+  if (Ends(".js"))
+    return "text/javascript; charset=utf-8";
+  if (Ends(".css"))
+    return "text/css; charset=utf-8";
+  if (Ends(".png"))
+    return "image/png";
+  if (Ends(".svg"))
+    return "image/svg+xml";
+  return "application/octet-stream";
+}
+
+void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
+  Svr.set_payload_max_length(MaxBody);
+  Svr.set_keep_alive_max_count(1000);
+  Svr.set_keep_alive_timeout(2);
+  Svr.set_read_timeout(5);
+  Svr.set_write_timeout(10);
+  Svr.set_tcp_nodelay(true);
+  Svr.new_task_queue = [] { return new httplib::ThreadPool(16); };
+
+  Svr.set_pre_routing_handler([LoopbackOnly](const httplib::Request &Q,
+                                             httplib::Response &Res) {
+    if (LoopbackOnly && !isLoopbackHost(Q.get_header_value("Host"))) {
+      sendJson(Res, {{"error", "the Host header must name the loopback "
+                               "(127.0.0.1 or localhost)"}},
+               421);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (Q.method == "POST" &&
+        Q.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+      sendJson(Res, {{"error", "POST bodies must be application/json"}}, 415);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  // Anything httplib answers itself (413, 404 for an unknown route, 400 for
+  // a malformed request line) gets a JSON body too.
+  Svr.set_error_handler([](const httplib::Request &, httplib::Response &Res) {
+    if (!Res.body.empty())
+      return httplib::Server::HandlerResponse::Unhandled;
+    const char *What = Res.status == 413   ? "the request body is too large"
+                       : Res.status == 404 ? "not found"
+                       : Res.status == 405 ? "method not allowed"
+                                           : "bad request";
+    sendJson(Res, {{"error", What}}, Res.status);
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  Svr.set_exception_handler([](const httplib::Request &, httplib::Response &Res,
+                               std::exception_ptr) {
+    sendJson(Res, {{"error", "internal error"}}, 500);
+  });
+
+  // The page: the embedded files only, looked up by exact path.
+  Svr.Get(".*", [](const httplib::Request &Q, httplib::Response &Res) {
+    std::string Path = Q.path == "/" ? "/index.html" : Q.path;
+    for (const WebFile &F : WebFiles)
+      if (Path == F.Path) {
+        Res.set_header("Cache-Control", "no-cache");
+        Res.set_header("X-Content-Type-Options", "nosniff");
+        Res.set_header("Content-Security-Policy",
+                       "default-src 'self'; img-src 'self' data: blob:");
+        Res.set_content(reinterpret_cast<const char *>(F.Data), F.Size,
+                        mimeType(Path).c_str());
+        return;
+      }
+    sendJson(Res, {{"error", "not found: " + quote(Q.path)}}, 404);
+  });
+
+  using Member = void (Viewer::*)(const json &, httplib::Response &);
+  auto Api = [&](const char *Path, Member Fn) {
+    Svr.Post(Path, [this, Fn](const httplib::Request &Q,
+                              httplib::Response &Res) {
+      try {
+        (this->*Fn)(parseBody(Q), Res);
+      } catch (const HttpError &E) {
+        json J = {{"error", E.Message}};
+        if (!E.Diagnostics.empty())
+          J["diagnostics"] = E.Diagnostics;
+        sendJson(Res, J, E.Code);
+      } catch (const json::exception &E) {
+        sendJson(Res, {{"error", std::string("bad request: ") + E.what()}},
+                 400);
+      } catch (const std::bad_alloc &) {
+        sendJson(Res, {{"error", "out of memory"}}, 503);
+      }
+    });
+  };
+  Api("/api/session", &Viewer::handleSession);
+  Api("/api/state", &Viewer::handleState);
+  Api("/api/frame", &Viewer::handleFrame);
+  Api("/api/ids", &Viewer::handleIds);
+  Api("/api/select", &Viewer::handleSelect);
+  Api("/api/update", &Viewer::handleUpdate);
+  Api("/api/reset", &Viewer::handleReset);
+  Api("/api/resize", &Viewer::handleResize);
+  Api("/api/shader", &Viewer::handleShader);
+}
+
+} // namespace
+
+int runServe(const ServeOptions &O) {
+  auto Sc = loadSceneOrDefault(O.ScenePath);
+  if (!Sc)
+    return fail(Sc.diagnostics());
+  auto Shading = prepareShading(*Sc);
+  if (!Shading)
+    return fail(Shading.diagnostics());
+  std::string Folder = !O.ShadersDir.empty() ? O.ShadersDir : Sc->Folder;
+  if (!O.ShadersDir.empty()) {
+    std::error_code EC;
+    if (!fs::is_directory(O.ShadersDir, EC))
+      return fail({Diagnostic::error("--shaders", "'" + O.ShadersDir +
+                                                      "' is not a folder")});
+  }
+  int W = O.Width ? O.Width : Sc->Cam.Width;
+  int H = O.Height ? O.Height : Sc->Cam.Height;
+  if (size_t(W) * H > MaxViewerPixels || W > MaxSide || H > MaxSide)
+    return fail({Diagnostic::error("--width", "the viewer's largest image "
+                                              "is 3840x2160 pixels")});
+  std::string SceneName =
+      O.ScenePath.empty() ? "the default scene (Plate 1)"
+                          : fs::path(O.ScenePath).filename().string();
+
+  std::signal(SIGPIPE, SIG_IGN);
+  Viewer V(Sc.take(), Shading.take(), SceneName, Folder, W, H,
+           size_t(std::max(1, O.MaxSessions)));
+  httplib::Server Svr;
+  V.install(Svr, isLoopbackHost(O.Host) || O.Host == "::1");
+  int Port = O.Port;
+  if (Port == 0)
+    Port = Svr.bind_to_any_port(O.Host);
+  else if (!Svr.bind_to_port(O.Host, Port))
+    Port = -1;
+  if (Port < 0)
+    return fail({Diagnostic::error(
+        "--port", "cannot listen on " + O.Host + ":" + std::to_string(O.Port) +
+                      " (in use, or the address is not this machine's)")});
+  std::string HostPart = O.Host.find(':') != std::string::npos
+                             ? "[" + O.Host + "]"
+                             : O.Host;
+  std::cout << "shaderjit viewer: " << SceneName << ", " << W << "x" << H
+            << "\nserving on http://" << HostPart << ":" << Port << "/"
+            << std::endl;
+  if (!isLoopbackHost(O.Host) && O.Host != "::1")
+    std::cerr << "warning: listening on " << O.Host
+              << ", not the loopback: anyone who can reach this port can use "
+                 "the viewer\n";
+  if (!Svr.listen_after_bind())
+    return fail({Diagnostic::error("serve", "the server stopped")});
+  return 0;
+}
+
+} // namespace tool
+} // namespace shaderjit
