@@ -10,8 +10,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SHADERJIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SHADERJIT_LIBFUZZER "Build the libFuzzer target (needs clang)" OFF)
 if(SHADERJIT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -21,6 +23,9 @@ include(ShaderjitDependencies)
 include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(tools/shaderjit)
+if(SHADERJIT_LIBFUZZER)
+  add_subdirectory(tools/frontend-fuzzer)
+endif()
 add_subdirectory(tools/shaderjit-fuzz)
 
 include(CTest)

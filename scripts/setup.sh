@@ -10,6 +10,7 @@ PACKAGES=(
   googletest libgtest-dev
   libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
   python3-matplotlib
+  libclang-rt-19-dev
 )
 
 missing=()

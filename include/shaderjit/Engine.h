@@ -55,11 +55,20 @@ struct SpecializeTimings {
 class OriginalKernel {
 public:
   virtual ~OriginalKernel() = default;
-  /// Shades every pixel of Span into Out (resized to the span).
-  virtual void run(const PixelSpan &Span, const std::vector<double> &Uniforms,
-                   ColourPlanes &Out) const = 0;
+  /// Shades every pixel of Span into Out (resized to the span). Fails, and
+  /// stops early, when a loop in the shader runs past the iteration budget.
+  virtual Status run(const PixelSpan &Span, const std::vector<double> &Uniforms,
+                     ColourPlanes &Out) const = 0;
   virtual const SpecializeTimings &timings() const = 0;
 };
+
+/// Loop iterations a kernel may run per chunk of pixels before it stops and
+/// reports an endless loop (docs/runtime.md).
+constexpr uint64_t IterationBudget = uint64_t(1) << 26;
+
+/// The largest per-pixel cache a specialization may allocate: half the
+/// machine's physical memory.
+size_t maxCacheBytes();
 
 /// Compiles the unspecialized shader with the process's JIT.
 Result<std::shared_ptr<const OriginalKernel>>
@@ -112,15 +121,20 @@ class Specialization {
 public:
   virtual ~Specialization() = default;
   virtual const SpecializationInfo &info() const = 0;
-  /// Allocates the cache for a span of N pixels.
+  /// Allocates the cache for a span of N pixels; refuses, naming the amount,
+  /// when it would need more than maxCacheBytes().
+  Result<CacheBuffer> tryAllocateCache(size_t N) const;
+  /// As tryAllocateCache; an empty buffer (which the kernels refuse) on
+  /// failure.
   CacheBuffer allocateCache(size_t N) const;
   /// Fills Cache for Span with the values independent of the parameter set.
-  virtual void runLoader(const PixelSpan &Span,
+  /// Fails on a cache not allocated for Span, or past the iteration budget.
+  virtual Status runLoader(const PixelSpan &Span,
                          const std::vector<double> &Uniforms,
                          CacheBuffer &Cache) const = 0;
   /// Shades Span from Cache; only the parameter set's values may differ from
   /// the loader's run.
-  virtual void runReader(const PixelSpan &Span,
+  virtual Status runReader(const PixelSpan &Span,
                          const std::vector<double> &Uniforms,
                          const CacheBuffer &Cache, ColourPlanes &Out) const = 0;
 };

@@ -16,7 +16,13 @@
 ///    every input and intermediate, with loop invariants outside loops; a
 ///    single return and LCSSA form give the splitter one exit and loop
 ///    results that live outside their loops.
-/// 4. A final check rejects anything the analyses do not model: calls other
+/// 4. Before any optimization, C's undefined behaviour on integers and
+///    conversions gets a defined result (docs/dialect.md), so that no pass
+///    can exploit it differently in the original, the loader and the reader,
+///    and no shader can trap: x / 0 and x % 0 are 0, INT_MIN / -1 is INT_MIN
+///    and INT_MIN % -1 is 0; signed overflow wraps; shift amounts are taken
+///    modulo the width; double-to-int conversions saturate (NaN gives 0).
+/// 5. A final check rejects anything the analyses do not model: calls other
 ///    than pure intrinsics, and stores.
 ///
 //===----------------------------------------------------------------------===//
@@ -172,6 +178,73 @@ Error checkCanonical(Function &F) {
   return Error::success();
 }
 
+/// Step 4 on one function.
+void defineUndefinedBehaviour(Function &F) {
+  SmallVector<Instruction *, 32> Work;
+  for (Instruction &I : instructions(F))
+    Work.push_back(&I);
+  for (Instruction *I : Work) {
+    // Wrapping arithmetic: drop nsw/nuw/exact.
+    if (isa<OverflowingBinaryOperator>(I)) {
+      I->setHasNoSignedWrap(false);
+      I->setHasNoUnsignedWrap(false);
+    }
+    if (isa<PossiblyExactOperator>(I))
+      I->setIsExact(false);
+    IRBuilder<> B(I);
+    switch (I->getOpcode()) {
+    case Instruction::SDiv:
+    case Instruction::SRem:
+    case Instruction::UDiv:
+    case Instruction::URem: {
+      Value *X = I->getOperand(0), *D = I->getOperand(1);
+      Type *T = D->getType();
+      Value *Zero = B.CreateICmpEQ(D, ConstantInt::get(T, 0));
+      Value *Bad = Zero;
+      if (I->getOpcode() == Instruction::SDiv ||
+          I->getOpcode() == Instruction::SRem) {
+        unsigned W = T->getIntegerBitWidth();
+        Value *Overflow = B.CreateAnd(
+            B.CreateICmpEQ(D, ConstantInt::getSigned(T, -1)),
+            B.CreateICmpEQ(X, ConstantInt::get(T, APInt::getSignedMinValue(W))));
+        Bad = B.CreateOr(Zero, Overflow);
+      }
+      // Dividing by 1 instead gives INT_MIN / -1's wrapped result (and a
+      // remainder of 0) for free.
+      Value *SafeD = B.CreateSelect(Bad, ConstantInt::get(T, 1), D);
+      Value *Q = B.CreateBinOp(Instruction::BinaryOps(I->getOpcode()), X, SafeD);
+      Value *R = B.CreateSelect(Zero, ConstantInt::get(T, 0), Q);
+      I->replaceAllUsesWith(R);
+      I->eraseFromParent();
+      break;
+    }
+    case Instruction::Shl:
+    case Instruction::LShr:
+    case Instruction::AShr: {
+      Type *T = I->getType();
+      unsigned W = T->getScalarSizeInBits();
+      if (isPowerOf2_32(W))
+        I->setOperand(1, B.CreateAnd(I->getOperand(1),
+                                     ConstantInt::get(T, W - 1)));
+      break;
+    }
+    case Instruction::FPToSI:
+    case Instruction::FPToUI: {
+      Intrinsic::ID ID = I->getOpcode() == Instruction::FPToSI
+                             ? Intrinsic::fptosi_sat
+                             : Intrinsic::fptoui_sat;
+      Value *R = B.CreateIntrinsic(ID, {I->getType(), I->getOperand(0)->getType()},
+                                   {I->getOperand(0)});
+      I->replaceAllUsesWith(R);
+      I->eraseFromParent();
+      break;
+    }
+    default:
+      break;
+    }
+  }
+}
+
 } // namespace
 
 Error canonicalizeShader(Module &M, const ShaderInterface &Iface) {
@@ -191,6 +264,9 @@ Error canonicalizeShader(Module &M, const ShaderInterface &Iface) {
     F.addFnAttr(Attribute::AlwaysInline);
     F.setLinkage(GlobalValue::InternalLinkage);
   }
+  for (Function &F : M)
+    if (!F.isDeclaration())
+      defineUndefinedBehaviour(F);
 
   PassBuilder PB;
   LoopAnalysisManager LAM;

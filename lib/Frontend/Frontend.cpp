@@ -218,7 +218,7 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
   std::vector<const char *> Args = {
       "clang", "-c", "-x", "c", "-std=c11", "-O2", "-Xclang",
       "-disable-llvm-passes", "-fno-math-errno", "-ffp-contract=off",
-"-nostdinc", "-fno-stack-protector", "-gline-tables-only", "-fno-discard-value-names", "-fno-ident", "-ferror-limit=50",
+"-nostdinc", "-fno-stack-protector", "-gline-tables-only", "-fno-discard-value-names", "-fno-finite-loops", "-fno-ident", "-ferror-limit=50",
       "-fmessage-length=0", "-fno-color-diagnostics", "-fno-caret-diagnostics",
       "-Werror=uninitialized", "-Werror=sometimes-uninitialized",
       "-Werror=return-type", "-Werror=implicit-int",

@@ -31,6 +31,8 @@ struct KernelArgs {
   void *R = nullptr;
   void *G = nullptr;
   void *B = nullptr;
+  /// Set to 1 by a kernel that ran past its iteration budget (and stopped).
+  int32_t *Status = nullptr;
 };
 
 using KernelFn = void (*)(const KernelArgs *Args, int64_t Begin, int64_t End);

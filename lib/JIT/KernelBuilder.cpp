@@ -14,14 +14,21 @@
 ///    span, calls the body (always inlined) and stores the colour. The body
 ///    receives the cache planes through a local array of the plane
 ///    pointers, which SROA turns back into the noalias arguments.
+/// 4. Every loop of the shader counts its iterations per chunk; past the
+///    budget the kernel reports through KernelArgs::Status and returns.
 ///
 //===----------------------------------------------------------------------===//
 
 #include "Frontend/ShadeABI.h"
 #include "JIT/JIT.h"
+#include "shaderjit/Engine.h"
 
+#include "llvm/Analysis/LoopInfo.h"
+#include "llvm/IR/Dominators.h"
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/Module.h"
+#include "llvm/Transforms/Utils/BasicBlockUtils.h"
+#include "llvm/Transforms/Utils/Cloning.h"
 
 using namespace llvm;
 
@@ -41,8 +48,42 @@ enum : unsigned {
   FieldR,
   FieldG,
   FieldB,
+  FieldStatus,
   NumFields
 };
+/// Step 4: inlines the body into the pixel loop and makes every loop of the
+/// shader count its iterations in the chunk; past IterationBudget the
+/// kernel sets *Status and returns, so an endless loop cannot hang the
+/// host. The pixel loop itself is bounded and not counted.
+void addIterationBudget(Function &Loop, CallInst &BodyCall,
+                        BasicBlock *PixelHeader, AllocaInst *Iterations,
+                        Argument *Status) {
+  InlineFunctionInfo IFI;
+  if (!InlineFunction(BodyCall, IFI).isSuccess())
+    return;
+  DominatorTree DT(Loop);
+  LoopInfo LI(DT);
+  SmallVector<BasicBlock *, 8> Headers;
+  for (llvm::Loop *L : LI.getLoopsInPreorder())
+    if (L->getHeader() != PixelHeader)
+      Headers.push_back(L->getHeader());
+  LLVMContext &Ctx = Loop.getContext();
+  Type *I64 = Type::getInt64Ty(Ctx);
+  for (BasicBlock *H : Headers) {
+    IRBuilder<> B(&*H->getFirstInsertionPt());
+    Value *N = B.CreateAdd(B.CreateLoad(I64, Iterations),
+                           ConstantInt::get(I64, 1));
+    B.CreateStore(N, Iterations);
+    Value *Over = B.CreateICmpUGT(N, ConstantInt::get(I64, IterationBudget));
+    Instruction *Then = SplitBlockAndInsertIfThen(
+        Over, &*B.GetInsertPoint(), /*Unreachable=*/true);
+    B.SetInsertPoint(Then);
+    B.CreateStore(ConstantInt::get(Type::getInt32Ty(Ctx), 1), Status);
+    B.CreateRetVoid();
+    Then->eraseFromParent();
+  }
+}
+
 } // namespace
 
 Function *buildKernel(Module &M, Function &Body, StringRef Name,
@@ -60,8 +101,9 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   Body.setLinkage(GlobalValue::InternalLinkage);
   Body.addFnAttr(Attribute::AlwaysInline);
 
-  // The loop: (I, J, Depth, Nx, Ny, Nz, Uniforms, Plane*, R, G, B, Begin, End).
-  SmallVector<Type *, 32> LoopTys(7 + NumPlanes + 3, Ptr);
+  // The loop: (I, J, Depth, Nx, Ny, Nz, Uniforms, Plane*, R, G, B, Status,
+  // Begin, End).
+  SmallVector<Type *, 32> LoopTys(7 + NumPlanes + 4, Ptr);
   LoopTys.push_back(I64);
   LoopTys.push_back(I64);
   auto *Loop = Function::Create(
@@ -80,8 +122,9 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   Argument *Uniforms = Loop->getArg(6);
   Argument *Out[3] = {Loop->getArg(7 + NumPlanes), Loop->getArg(8 + NumPlanes),
                       Loop->getArg(9 + NumPlanes)};
-  Argument *Begin = Loop->getArg(10 + NumPlanes);
-  Argument *End = Loop->getArg(11 + NumPlanes);
+  Argument *StatusArg = Loop->getArg(10 + NumPlanes);
+  Argument *Begin = Loop->getArg(11 + NumPlanes);
+  Argument *End = Loop->getArg(12 + NumPlanes);
 
   BasicBlock *Entry = BasicBlock::Create(Ctx, "entry", Loop);
   BasicBlock *Header = BasicBlock::Create(Ctx, "pixel", Loop);
@@ -112,6 +155,9 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
       B.CreateStore(Loop->getArg(7 + K),
                     B.CreateConstInBoundsGEP2_32(ArrTy, Planes, 0, K));
   }
+  // Loop iterations of the shader in this chunk (step 4).
+  AllocaInst *Iterations = B.CreateAlloca(I64, nullptr, "iterations");
+  B.CreateStore(ConstantInt::get(I64, 0), Iterations);
   B.CreateCondBr(B.CreateICmpSLT(Begin, End), Header, Exit);
 
   // One pixel.
@@ -130,7 +176,8 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
     Args.push_back(Planes);
     Args.push_back(Idx);
   }
-  Value *Colour = B.CreateCall(&Body, Args);
+  CallInst *BodyCall = B.CreateCall(&Body, Args);
+  Value *Colour = BodyCall;
   if (Kind != KernelKind::Loader) {
     for (unsigned K = 0; K < 3; ++K) {
       Value *C = B.CreateExtractValue(Colour, K);
@@ -145,6 +192,7 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   B.CreateCondBr(B.CreateICmpSLT(Next, End), Header, Exit);
   B.SetInsertPoint(Exit);
   B.CreateRetVoid();
+  addIterationBudget(*Loop, *BodyCall, Header, Iterations, StatusArg);
 
   // The entry point: unpack KernelArgs.
   auto *Kernel = Function::Create(
@@ -169,7 +217,7 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
       LoopArgs.push_back(
           B.CreateLoad(Ptr, B.CreateConstInBoundsGEP1_64(Ptr, PlaneArray, K)));
   }
-  for (unsigned F = FieldR; F <= FieldB; ++F)
+  for (unsigned F = FieldR; F <= FieldStatus; ++F)
     LoopArgs.push_back(Field(F));
   LoopArgs.push_back(Kernel->getArg(1));
   LoopArgs.push_back(Kernel->getArg(2));

@@ -150,7 +150,8 @@ struct Engine::Impl {
 
   std::shared_ptr<const Specialization> loadFromDisk(const std::string &Key,
                                                      const std::string &Path,
-                                                     bool Double);
+                                                     bool Double,
+                                                     const Shader &S);
   void storeToDisk(const std::string &Key, const std::string &Path,
                    const JITSpecialization &S);
 };
@@ -198,7 +199,7 @@ std::string Engine::cachePath(const std::string &Key) const {
 
 std::shared_ptr<const Specialization>
 Engine::Impl::loadFromDisk(const std::string &Key, const std::string &Path,
-                           bool Double) {
+                           bool Double, const Shader &S) {
   std::ifstream In(Path, std::ios::binary);
   if (!In)
     return nullptr;
@@ -242,8 +243,11 @@ Engine::Impl::loadFromDisk(const std::string &Key, const std::string &Path,
     return Reject();
   }
   Info.Timings.Link = secondsSince(T0);
-  return std::make_shared<JITSpecialization>(std::move(*Code), std::move(Info),
-                                             Double, HasLoader);
+  auto Spec = std::make_shared<JITSpecialization>(
+      std::move(*Code), std::move(Info), Double, HasLoader);
+  Spec->ShaderName = S.fileName();
+  Spec->NumParams = unsigned(S.params().size());
+  return Spec;
 }
 
 void Engine::Impl::storeToDisk(const std::string &Key, const std::string &Path,
@@ -303,7 +307,7 @@ Engine::specialize(const Shader &S, const std::vector<std::string> &Params,
   std::string Path = cachePath(Key);
   std::shared_ptr<const Specialization> FromDisk;
   if (!Path.empty())
-    FromDisk = P->loadFromDisk(Key, Path, Options.Kernel.DoubleOutput);
+    FromDisk = P->loadFromDisk(Key, Path, Options.Kernel.DoubleOutput, S);
   R Out = FromDisk ? R(FromDisk) : shaderjit::specialize(S, Params, Options);
   {
     std::lock_guard<std::mutex> L(P->Mutex);

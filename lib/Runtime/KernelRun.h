@@ -14,6 +14,12 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
                           const CacheBuffer *Cache, ColourPlanes *Out,
                           bool DoubleOutput);
 
+/// The error for a kernel stopped by its iteration budget.
+Diagnostic budgetExceeded(const std::string &Shader);
+/// Checks that a uniform block has room for NumParams parameters.
+Status checkUniforms(const std::vector<double> &Uniforms, unsigned NumParams,
+                     const std::string &Shader);
+
 } // namespace shaderjit
 
 #endif

@@ -16,6 +16,8 @@
 #include "llvm/IR/LLVMContext.h"
 #include "llvm/IR/Module.h"
 
+#include <unistd.h>
+
 using namespace llvm;
 
 namespace shaderjit {
@@ -25,15 +27,22 @@ namespace {
 class JITOriginalKernel : public OriginalKernel {
 public:
   JITOriginalKernel(std::unique_ptr<CompiledModule> Code, bool Double,
-                    SpecializeTimings T)
-      : Code(std::move(Code)), Double(Double), Timings(T) {}
+                    SpecializeTimings T, std::string Name)
+      : Code(std::move(Code)), Double(Double), Timings(T),
+        Name(std::move(Name)) {}
 
-  void run(const PixelSpan &Span, const std::vector<double> &Uniforms,
-           ColourPlanes &Out) const override {
+  Status run(const PixelSpan &Span, const std::vector<double> &Uniforms,
+             ColourPlanes &Out) const override {
+    if (Status St = checkUniforms(Uniforms, NumParams, Name); !St)
+      return St;
     KernelArgs A = makeKernelArgs(Span, Uniforms, nullptr, &Out, Double);
-    runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
-                Span.size());
+    if (!runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
+                     Span.size()))
+      return budgetExceeded(Name);
+    return Ok{};
   }
+
+  unsigned NumParams = 0;
 
   const SpecializeTimings &timings() const override { return Timings; }
 
@@ -41,9 +50,35 @@ private:
   std::unique_ptr<CompiledModule> Code;
   bool Double;
   SpecializeTimings Timings;
+  std::string Name;
 };
 
 } // namespace
+
+Diagnostic budgetExceeded(const std::string &Shader) {
+  return Diagnostic::error(
+      Shader, "a loop ran past the iteration budget (" +
+                  std::to_string(IterationBudget) +
+                  " iterations per chunk of pixels) and was stopped: does "
+                  "a loop in the shader never end?");
+}
+
+Status checkUniforms(const std::vector<double> &Uniforms, unsigned NumParams,
+                     const std::string &Shader) {
+  if (Uniforms.size() != shadeabi::NumGeometryUniforms + NumParams)
+    return Diagnostic::error(Shader, "expected " +
+                                         std::to_string(NumParams) +
+                                         " parameter values in the uniform "
+                                         "block");
+  return Ok{};
+}
+
+size_t maxCacheBytes() {
+  long Pages = sysconf(_SC_PHYS_PAGES), PageSize = sysconf(_SC_PAGE_SIZE);
+  if (Pages <= 0 || PageSize <= 0)
+    return size_t(4) << 30;
+  return size_t(Pages) * size_t(PageSize) / 2;
+}
 
 KernelArgs makeKernelArgs(const PixelSpan &Span,
                           const std::vector<double> &Uniforms,
@@ -99,9 +134,10 @@ compileOriginal(const Shader &S, const KernelConfig &Config) {
   SpecializeTimings T;
   T.Optimize = (*Code)->timings().Optimize;
   T.Link = (*Code)->timings().Link;
-  return std::shared_ptr<const OriginalKernel>(
-      std::make_shared<JITOriginalKernel>(std::move(*Code),
-                                          Config.DoubleOutput, T));
+  auto K = std::make_shared<JITOriginalKernel>(
+      std::move(*Code), Config.DoubleOutput, T, S.fileName());
+  K->NumParams = unsigned(S.params().size());
+  return std::shared_ptr<const OriginalKernel>(K);
 }
 
 } // namespace shaderjit

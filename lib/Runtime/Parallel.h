@@ -15,8 +15,10 @@
 
 namespace shaderjit {
 
-/// Runs Fn(&Args, B, E) over disjoint chunks covering [0, N).
-void runParallel(KernelFn Fn, const KernelArgs &Args, size_t N);
+/// Runs Fn(&Args, B, E) over disjoint chunks covering [0, N). Returns false
+/// when a chunk ran past its iteration budget; the remaining chunks are then
+/// skipped.
+bool runParallel(KernelFn Fn, KernelArgs Args, size_t N);
 
 } // namespace shaderjit
 

@@ -28,10 +28,14 @@ public:
         HasLoader(HasLoader) {}
 
   const SpecializationInfo &info() const override { return Info; }
-  void runLoader(const PixelSpan &Span, const std::vector<double> &Uniforms,
-                 CacheBuffer &Cache) const override;
-  void runReader(const PixelSpan &Span, const std::vector<double> &Uniforms,
-                 const CacheBuffer &Cache, ColourPlanes &Out) const override;
+  Status runLoader(const PixelSpan &Span, const std::vector<double> &Uniforms,
+                   CacheBuffer &Cache) const override;
+  Status runReader(const PixelSpan &Span, const std::vector<double> &Uniforms,
+                   const CacheBuffer &Cache, ColourPlanes &Out) const override;
+
+  /// The shader's file name (for diagnostics) and parameter count.
+  std::string ShaderName;
+  unsigned NumParams = 0;
 
   const CompiledModule &code() const { return *Code; }
   bool hasLoader() const { return HasLoader; }
@@ -39,6 +43,8 @@ public:
   SpecializationInfo &mutableInfo() { return Info; }
 
 private:
+  Status checkCache(const PixelSpan &Span, const CacheBuffer &Cache) const;
+
   std::unique_ptr<CompiledModule> Code;
   SpecializationInfo Info;
   bool Double;

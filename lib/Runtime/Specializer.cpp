@@ -87,25 +87,57 @@ std::string printFunction(const Function &F) {
 
 } // namespace
 
-void JITSpecialization::runLoader(const PixelSpan &Span,
-                                  const std::vector<double> &Uniforms,
-                                  CacheBuffer &Cache) const {
+Status JITSpecialization::checkCache(const PixelSpan &Span,
+                                     const CacheBuffer &Cache) const {
+  if (Cache.Pixels < Span.size() || Cache.Pointers.size() != Info.Slots.size())
+    return Diagnostic::error(ShaderName,
+                             "the cache was not allocated for this span (" +
+                                 std::to_string(Cache.Pixels) + " pixels for " +
+                                 std::to_string(Span.size()) + ")");
+  return Ok{};
+}
+
+Status JITSpecialization::runLoader(const PixelSpan &Span,
+                                    const std::vector<double> &Uniforms,
+                                    CacheBuffer &Cache) const {
+  if (Status St = checkUniforms(Uniforms, NumParams, ShaderName); !St)
+    return St;
   if (!HasLoader)
-    return;
+    return Ok{};
+  if (Status St = checkCache(Span, Cache); !St)
+    return St;
   KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, nullptr, Double);
-  runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A, Span.size());
+  if (!runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
+                   Span.size()))
+    return budgetExceeded(ShaderName);
+  return Ok{};
 }
 
-void JITSpecialization::runReader(const PixelSpan &Span,
-                                  const std::vector<double> &Uniforms,
-                                  const CacheBuffer &Cache,
-                                  ColourPlanes &Out) const {
+Status JITSpecialization::runReader(const PixelSpan &Span,
+                                    const std::vector<double> &Uniforms,
+                                    const CacheBuffer &Cache,
+                                    ColourPlanes &Out) const {
+  if (Status St = checkUniforms(Uniforms, NumParams, ShaderName); !St)
+    return St;
+  if (HasLoader)
+    if (Status St = checkCache(Span, Cache); !St)
+      return St;
   KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, &Out, Double);
-  runParallel(reinterpret_cast<KernelFn>(Code->symbols().back()), A,
-              Span.size());
+  if (!runParallel(reinterpret_cast<KernelFn>(Code->symbols().back()), A,
+                   Span.size()))
+    return budgetExceeded(ShaderName);
+  return Ok{};
 }
 
-CacheBuffer Specialization::allocateCache(size_t N) const {
+Result<CacheBuffer> Specialization::tryAllocateCache(size_t N) const {
+  size_t PerPixel = info().BytesPerPixel;
+  if (PerPixel && N > maxCacheBytes() / PerPixel)
+    return Diagnostic::error(
+        "<cache>", "the cache for " + std::to_string(N) + " pixels would need " +
+                       std::to_string((N * double(PerPixel)) / (1 << 20)) +
+                       " MiB (" + std::to_string(PerPixel) +
+                       " bytes per pixel); the limit is " +
+                       std::to_string(maxCacheBytes() >> 20) + " MiB");
   CacheBuffer C;
   C.Pixels = N;
   for (const CacheSlotInfo &Slot : info().Slots) {
@@ -113,6 +145,11 @@ CacheBuffer Specialization::allocateCache(size_t N) const {
     C.Pointers.push_back(C.Planes.back().data());
   }
   return C;
+}
+
+CacheBuffer Specialization::allocateCache(size_t N) const {
+  Result<CacheBuffer> C = tryAllocateCache(N);
+  return C ? C.take() : CacheBuffer();
 }
 
 Result<std::shared_ptr<const Specialization>>
@@ -228,9 +265,11 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   Info.Timings.Optimize = (*Code)->timings().Optimize;
   Info.Timings.Link = (*Code)->timings().Link;
   bool HasLoader = Names.size() == 2;
-  return std::shared_ptr<const Specialization>(
-      std::make_shared<JITSpecialization>(std::move(*Code), std::move(Info),
-                                          KOpts.DoubleOutput, HasLoader));
+  auto Spec = std::make_shared<JITSpecialization>(
+      std::move(*Code), std::move(Info), KOpts.DoubleOutput, HasLoader);
+  Spec->ShaderName = S.fileName();
+  Spec->NumParams = unsigned(S.params().size());
+  return std::shared_ptr<const Specialization>(Spec);
 }
 
 } // namespace shaderjit

@@ -107,7 +107,10 @@ Result<Image> shadeOriginal(
     }
     PixelSpan Span = gatherPixels(G, uint32_t(K + 1));
     ColourPlanes C;
-    It->second->run(Span, makeUniforms(G.Objects[K], Objects[K].Params), C);
+    if (Status Run = It->second->run(
+            Span, makeUniforms(G.Objects[K], Objects[K].Params), C);
+        !Run)
+      return Run.diagnostics();
     scatterColours(Span, C, G.Width, Img.RGB);
   }
   return Img;

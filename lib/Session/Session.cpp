@@ -108,8 +108,10 @@ Status Session::renderAll() {
       return Kernel.diagnostics();
     PixelSpan Span = gatherPixels(P->G, uint32_t(K + 1));
     ColourPlanes C;
-    (*Kernel)->run(Span, makeUniforms(P->G.Objects[K], P->Objects[K].Params),
-                   C);
+    if (Status Run = (*Kernel)->run(
+            Span, makeUniforms(P->G.Objects[K], P->Objects[K].Params), C);
+        !Run)
+      return Run;
     scatterColours(Span, C, P->G.Width, P->Img.RGB);
   }
   return Ok{};
@@ -187,8 +189,11 @@ Status Session::Impl::poll(bool Wait) {
   Pending = {};
   if (!R)
     return R.diagnostics();
+  Result<CacheBuffer> C = (*R)->tryAllocateCache(Span.size());
+  if (!C)
+    return C.diagnostics();
   Spec = *R;
-  Cache = Spec->allocateCache(Span.size());
+  Cache = C.take();
   CacheStale = true;
   return Ok{};
 }
@@ -216,20 +221,23 @@ Status Session::Impl::shadeSelected() {
     F.BytesPerPixel = Spec->info().BytesPerPixel;
     if (CacheStale) {
       auto T0 = std::chrono::steady_clock::now();
-      Spec->runLoader(Span, U, Cache);
+      if (Status Run = Spec->runLoader(Span, U, Cache); !Run)
+        return Run;
       F.LoaderSeconds = secondsSince(T0);
       F.RanLoader = true;
       CacheStale = false;
     }
     auto T1 = std::chrono::steady_clock::now();
-    Spec->runReader(Span, U, Cache, C);
+    if (Status Run = Spec->runReader(Span, U, Cache, C); !Run)
+      return Run;
     F.ShadeSeconds = secondsSince(T1);
   } else {
     auto Kernel = E.original(*O.Program, Options.Kernel);
     if (!Kernel)
       return Kernel.diagnostics();
     auto T1 = std::chrono::steady_clock::now();
-    (*Kernel)->run(Span, U, C);
+    if (Status Run = (*Kernel)->run(Span, U, C); !Run)
+      return Run;
     F.ShadeSeconds = secondsSince(T1);
   }
   scatterColours(Span, C, G.Width, Img.RGB);

@@ -89,6 +89,8 @@ const char *verdictName(Verdict V) {
     return "specialize-error";
   case Verdict::OriginalError:
     return "original-error";
+  case Verdict::RunError:
+    return "run-error";
   }
   return "?";
 }
@@ -144,13 +146,33 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
     if (Span.size() == 0)
       continue;
     const ObjectGeometry &Geo = F.G.Objects[Obj];
-    CacheBuffer Cache = Sp.allocateCache(Span.size());
-    Sp.runLoader(Span, makeUniforms(Geo, C.V0), Cache);
+    auto RunError = [&](const char *What, const Status &St) {
+      Res.V = Verdict::RunError;
+      Res.Message = std::string(What) + " on object " +
+                    std::to_string(Obj + 1) + " (" + Geo.Name +
+                    ") failed:\n" + St.message();
+    };
+    auto Cache = Sp.tryAllocateCache(Span.size());
+    if (!Cache) {
+      RunError("allocating the cache", Status(Cache.diagnostics()));
+      break;
+    }
+    if (Status St = Sp.runLoader(Span, makeUniforms(Geo, C.V0), *Cache);
+        !St) {
+      RunError("the loader", St);
+      break;
+    }
     for (size_t Rd = 0; Rd < C.V1.size(); ++Rd) {
       std::vector<double> U = makeUniforms(Geo, C.V1[Rd]);
       ColourPlanes Got, Want;
-      Sp.runReader(Span, U, Cache, Got);
-      Orig.run(Span, U, Want);
+      if (Status St = Sp.runReader(Span, U, *Cache, Got); !St) {
+        RunError("the reader", St);
+        break;
+      }
+      if (Status St = Orig.run(Span, U, Want); !St) {
+        RunError("the original", St);
+        break;
+      }
       Res.Comparisons += Span.size();
       MismatchInfo M;
       for (size_t P = 0; P < Span.size(); ++P) {

@@ -62,6 +62,7 @@ enum class Verdict {
   Mismatch,         ///< a reader's colours differ from the original's
   SpecializeError,  ///< specialize() returned diagnostics
   OriginalError,    ///< compileOriginal() returned diagnostics
+  RunError,         ///< a kernel run failed (iteration budget, cache size)
 };
 
 const char *verdictName(Verdict V);

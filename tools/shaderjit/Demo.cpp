@@ -117,7 +117,10 @@ int runDemo(const DemoOptions &O) {
         std::vector<double> Values = S.objects()[Obj].Params;
         ColourPlanes Want;
         auto T0 = std::chrono::steady_clock::now();
-        (*Original)->run(Span, makeUniforms(G->Objects[Obj], Values), Want);
+        if (Status St =
+                (*Original)->run(Span, makeUniforms(G->Objects[Obj], Values), Want);
+            !St)
+          return fail(St.diagnostics());
         OriginalTimes.push_back(
             std::chrono::duration<double, std::milli>(
                 std::chrono::steady_clock::now() - T0)

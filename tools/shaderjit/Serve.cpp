@@ -1019,7 +1019,7 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
   Svr.set_payload_max_length(MaxBody);
   Svr.set_keep_alive_max_count(1000);
   Svr.set_keep_alive_timeout(2);
-  Svr.set_read_timeout(5);
+  Svr.set_read_timeout(3);
   Svr.set_write_timeout(10);
   Svr.set_tcp_nodelay(true);
   Svr.new_task_queue = [] { return new httplib::ThreadPool(16); };
@@ -1032,6 +1032,15 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
                421);
       return httplib::Server::HandlerResponse::Handled;
     }
+    // A declared length over the cap is refused before httplib reads (and
+    // discards) the body.
+    if (Q.has_header("Content-Length") &&
+        (Q.get_header_value("Content-Length").size() > 9 ||
+         std::stoull("0" + Q.get_header_value("Content-Length")) > MaxBody)) {
+      Res.set_header("Connection", "close");
+      sendJson(Res, {{"error", "the request body is too large"}}, 413);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (Q.method == "POST" &&
         Q.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
       sendJson(Res, {{"error", "POST bodies must be application/json"}}, 415);
@@ -1041,16 +1050,18 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
   });
   // Anything httplib answers itself (413, 404 for an unknown route, 400 for
   // a malformed request line) gets a JSON body too.
-  Svr.set_error_handler([](const httplib::Request &, httplib::Response &Res) {
+  Svr.set_error_handler(httplib::Server::HandlerWithResponse(
+      [](const httplib::Request &, httplib::Response &Res) {
     if (!Res.body.empty())
       return httplib::Server::HandlerResponse::Unhandled;
     const char *What = Res.status == 413   ? "the request body is too large"
+                       : Res.status == 414 ? "the request target is too long"
                        : Res.status == 404 ? "not found"
                        : Res.status == 405 ? "method not allowed"
                                            : "bad request";
     sendJson(Res, {{"error", What}}, Res.status);
     return httplib::Server::HandlerResponse::Handled;
-  });
+  }));
   Svr.set_exception_handler([](const httplib::Request &, httplib::Response &Res,
                                std::exception_ptr) {
     sendJson(Res, {{"error", "internal error"}}, 500);

@@ -124,10 +124,15 @@ int runVerify(const VerifyOptions &O) {
           V0[K] = randomValue(S.params()[K], Rng);
           V1[K] = randomValue(S.params()[K], Rng);
         }
-        (*Spec)->runLoader(Span, makeUniforms(G->Objects[Obj], V0), Cache);
         ColourPlanes Got, Want;
-        (*Spec)->runReader(Span, makeUniforms(G->Objects[Obj], V1), Cache, Got);
-        (*Original)->run(Span, makeUniforms(G->Objects[Obj], V1), Want);
+        for (Status St :
+             {(*Spec)->runLoader(Span, makeUniforms(G->Objects[Obj], V0),
+                                 Cache),
+              (*Spec)->runReader(Span, makeUniforms(G->Objects[Obj], V1),
+                                 Cache, Got),
+              (*Original)->run(Span, makeUniforms(G->Objects[Obj], V1), Want)})
+          if (!St)
+            return fail(St.diagnostics());
         size_t Before = C.FirstBad;
         compare(Got, Want, C);
         if (Before == SIZE_MAX && C.FirstBad != SIZE_MAX) {

@@ -18,6 +18,7 @@
 
 #include "gtest/gtest.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <set>
 
@@ -85,7 +86,15 @@ TEST(ShaderGeneratorTest, ShadersCoverTheDialect) {
     for (const GeneratedParam &P : G.Params)
       (P.IsInt ? IntParams : DoubleParams) += 1;
     // No division by anything but a non-zero constant or 1 + |x|.
-    EXPECT_EQ(G.Source.find("/ 0."), std::string::npos);
+    for (size_t At = G.Source.find(" / "); At != std::string::npos;
+         At = G.Source.find(" / ", At + 1)) {
+      std::string Rest = G.Source.substr(At + 3, 16);
+      if (Rest.rfind("(1.0 + fabs(", 0) == 0)
+        continue;
+      const char *Num = Rest.c_str() + (Rest[0] == '(' ? 1 : 0);
+      EXPECT_NE(std::strtod(Num, nullptr), 0.0) << "seed " << Seed << ": "
+                                                << Rest;
+    }
   }
   for (const std::string &M : Missing)
     ADD_FAILURE() << "no generated shader contains '" << M << "'";

@@ -1,5 +1,6 @@
 shaderjit_unittest(RuntimeTests
   BitExactTest.cpp
   EngineTest.cpp
-  SessionTest.cpp)
+  SessionTest.cpp
+  SafetyTest.cpp)
 target_link_libraries(RuntimeTests PRIVATE shaderjitSession shaderjitRuntime shaderjitRender)

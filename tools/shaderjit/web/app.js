@@ -170,13 +170,34 @@
     viewer.ids = f.header.bytes === 1
       ? new Uint8Array(ids, f.offset, st.width * st.height)
       : new Uint16Array(ids.slice(f.offset));
-    $('stage').classList.toggle('pixelated', st.width < 1000);
+    fit();
     $('scene-name').textContent = st.scene + ', ' + st.width + 'x' + st.height;
     renderResolutions();
     renderShaders();
     renderObject();
     drawOutline();
   }
+
+  /// Scales the image to the room beside the panel and below the header,
+  /// pixelated when magnified.
+  function fit() {
+    const view = $('view');
+    const availW = Math.max(160, view.clientWidth);
+    const top = $('stage').getBoundingClientRect().top + window.scrollY;
+    const availH = Math.max(120, window.innerHeight - top - 48);
+    const scale = Math.min(availW / canvas.width, availH / canvas.height);
+    const w = Math.floor(canvas.width * scale), h = Math.floor(canvas.height * scale);
+    for (const c of [canvas, outline]) {
+      c.style.width = w + 'px';
+      c.style.height = h + 'px';
+    }
+    $('stage').classList.toggle('pixelated', scale > 1);
+  }
+  let fitTimer = null;
+  window.addEventListener('resize', () => {
+    clearTimeout(fitTimer);
+    fitTimer = setTimeout(() => { fit(); drawOutline(); }, 100);
+  });
 
   function adoptState(st) {
     viewer.state = st;

@@ -1,0 +1,126 @@
+//===- SafetyTest.cpp - Shaders cannot trap, hang or exhaust memory -------===//
+
+#include "RuntimeTestUtil.h"
+
+#include <chrono>
+#include <climits>
+#include <cmath>
+
+using namespace shaderjit;
+using namespace shaderjit::testutil;
+
+namespace {
+
+/// Compiles a shader whose body is Body, with control parameters
+/// `int a, int b, double x`.
+std::shared_ptr<const Shader> shaderWith(const std::string &Body) {
+  std::string Src =
+      "void S(int i, int j, Vec e, Vec n, Flt d, Matrix v, Matrix m,\n"
+      "       Matrix s, PImageStruct dib, int a, int b, double x) {\n" +
+      Body + "\n}\n";
+  auto S = Shader::compileSource(Src, "safety.c");
+  EXPECT_TRUE(S) << S.message();
+  return S ? *S : nullptr;
+}
+
+/// The colour the unspecialized shader gives on one pixel.
+std::array<double, 3> shadeOne(const Shader &S, double A, double B, double X) {
+  KernelConfig C;
+  C.DoubleOutput = true;
+  auto K = compileOriginal(S, C);
+  EXPECT_TRUE(K) << K.message();
+  PixelSpan Span;
+  Span.I = {3};
+  Span.J = {4};
+  Span.Depth = {0.5f};
+  Span.NormalX = {0};
+  Span.NormalY = {1};
+  Span.NormalZ = {0};
+  Span.PixelIndex = {0};
+  ColourPlanes Out;
+  EXPECT_TRUE((*K)->run(Span, makeUniforms(ObjectGeometry(), {A, B, X}), Out));
+  return {Out.R[0], Out.G[0], Out.B[0]};
+}
+
+TEST(SafetyTest, IntegerDivisionByZeroIsZero) {
+  auto S = shaderWith("  SetPixelColor(j, i, vec(a / b, a % b, 7 / (b - b)), dib);");
+  auto C = shadeOne(*S, 7, 0, 0);
+  EXPECT_EQ(C[0], 0);
+  EXPECT_EQ(C[1], 0);
+  EXPECT_EQ(C[2], 0);
+  C = shadeOne(*S, 7, 2, 0);
+  EXPECT_EQ(C[0], 3);
+  EXPECT_EQ(C[1], 1);
+}
+
+TEST(SafetyTest, IntMinOverMinusOneWraps) {
+  auto S = shaderWith(
+      "  int q = a - 2147483647 - 1;\n"
+      "  SetPixelColor(j, i, vec(q / b, q % b, a + 2147483647), dib);");
+  auto C = shadeOne(*S, 0, -1, 0);
+  EXPECT_EQ(C[0], double(INT_MIN));
+  EXPECT_EQ(C[1], 0);
+  C = shadeOne(*S, 1, -1, 0);
+  EXPECT_EQ(C[2], double(INT_MIN)) << "signed overflow wraps";
+}
+
+TEST(SafetyTest, ConversionsSaturateAndShiftsWrap) {
+  auto S = shaderWith("  SetPixelColor(j, i, vec((int)x, (int)(x - x), 1 << b), dib);");
+  auto C = shadeOne(*S, 0, 33, 1e300);
+  EXPECT_EQ(C[0], double(INT_MAX));
+  EXPECT_EQ(C[1], 0) << "NaN converts to 0"; // inf - inf
+  EXPECT_EQ(C[2], 2) << "the shift amount is taken modulo 32";
+}
+
+TEST(SafetyTest, EndlessLoopIsStoppedAndReported) {
+  auto S = shaderWith(
+      "  double t = 0;\n"
+      "  while (x > 0)\n"
+      "    t = t + noise(vec(t, i, j));\n"
+      "  SetPixelColor(j, i, vec(t, a, b), dib);");
+  const SmallScene &Sc = smallScene();
+  PixelSpan Span = gatherPixels(Sc.G, 1);
+  auto U = makeUniforms(Sc.G.Objects[0], {1, 2, 1.0});
+  auto T0 = std::chrono::steady_clock::now();
+  auto K = compileOriginal(*S);
+  ASSERT_TRUE(K);
+  ColourPlanes Out;
+  Status St = (*K)->run(Span, U, Out);
+  ASSERT_FALSE(St);
+  EXPECT_NE(St.message().find("safety.c: error: a loop ran past the iteration "
+                              "budget"),
+            std::string::npos)
+      << St.message();
+  // The loader runs the loop when specializing on a parameter it ignores.
+  auto Sp = specialize(*S, {"a"});
+  ASSERT_TRUE(Sp);
+  CacheBuffer Cache = (*Sp)->allocateCache(Span.size());
+  EXPECT_FALSE((*Sp)->runLoader(Span, U, Cache));
+  auto Sx = specialize(*S, {"x"});
+  ASSERT_TRUE(Sx);
+  Cache = (*Sx)->allocateCache(Span.size());
+  EXPECT_TRUE((*Sx)->runLoader(Span, U, Cache));
+  EXPECT_FALSE((*Sx)->runReader(Span, U, Cache, Out));
+  double Secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
+  EXPECT_LT(Secs, 60) << "stopping must not take minutes";
+}
+
+TEST(SafetyTest, HugeCachesAreRefusedUpFront) {
+  auto Sp = specialize(*phong(), {"lx"});
+  ASSERT_TRUE(Sp);
+  size_t Huge = maxCacheBytes() / (*Sp)->info().BytesPerPixel + 1;
+  Result<CacheBuffer> C = (*Sp)->tryAllocateCache(Huge);
+  ASSERT_FALSE(C);
+  EXPECT_NE(C.message().find("MiB"), std::string::npos) << C.message();
+  // A cache too small for the span is refused, not overrun.
+  PixelSpan Span = gatherPixels(smallScene().G, 1);
+  CacheBuffer Small = (*Sp)->allocateCache(Span.size() / 2);
+  auto U = makeUniforms(smallScene().G.Objects[0], phong()->defaultValues());
+  EXPECT_FALSE((*Sp)->runLoader(Span, U, Small));
+  ColourPlanes Out;
+  EXPECT_FALSE((*Sp)->runReader(Span, U, Small, Out));
+  // So is a uniform block of the wrong size.
+  EXPECT_FALSE((*Sp)->runReader(Span, {1, 2, 3}, Small, Out));
+}
+
+} // namespace

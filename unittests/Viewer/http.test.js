@@ -1,0 +1,260 @@
+// HTTP-level tests of `shaderjit serve`: what it serves, what it refuses,
+// and that it stays up. Every request goes to 127.0.0.1; the count of
+// requests and their time are bounded.
+'use strict';
+
+const test = require('node:test');
+const assert = require('node:assert/strict');
+const fs = require('node:fs');
+const path = require('node:path');
+const { startServer, post, parseFrame, rawRequest, get, tempDir } = require('./lib.js');
+
+const SOURCE_DIR = process.env.SHADERJIT_SOURCE_DIR;
+
+/// A scene folder with shaders to open, one that does not compile, and
+/// symlinks that point out of the folder.
+function makeSceneFolder() {
+  const dir = tempDir('sj-viewer-scene-');
+  const outside = tempDir('sj-viewer-outside-');
+  fs.writeFileSync(path.join(outside, 'secret.c'), '// TOPSECRET-CONTENT\n');
+  fs.copyFileSync(path.join(SOURCE_DIR, 'shaders/phong.c'), path.join(dir, 'good.c'));
+  fs.writeFileSync(path.join(dir, 'broken.c'),
+                   'void broken(Vec *rgb, int i, int j) {\n  return 1 +;\n}\n');
+  fs.symlinkSync(path.join(outside, 'secret.c'), path.join(dir, 'escape.c'));
+  fs.symlinkSync(path.join(dir, 'good.c'), path.join(dir, 'alias.c'));
+  fs.mkdirSync(path.join(dir, 'sub'));
+  fs.copyFileSync(path.join(SOURCE_DIR, 'shaders/phong.c'), path.join(dir, 'sub', 'inner.c'));
+  fs.writeFileSync(path.join(dir, 'scene.json'), JSON.stringify({
+    camera: { eye: [0, 3.3, 6], look_at: [0, 0.6, 0], width: 96, height: 72 },
+    objects: [
+      { name: 'floor', shape: 'plane', shader: 'texture', transform: { scale: 60 },
+        shade_transform: { scale: 0.25 } },
+      { name: 'ball', shape: 'sphere', shader: 'good.c',
+        transform: { translate: [0, 1, 0] }, params: { red: 0.9 } },
+    ],
+  }));
+  return { dir, outside };
+}
+
+let server, folder, session;
+
+test.before(async () => {
+  folder = makeSceneFolder();
+  server = await startServer([path.join(folder.dir, 'scene.json'), '--max-sessions', '3']);
+  const r = await post(server, '/api/session', {});
+  assert.equal(r.status, 200);
+  session = r.json.session;
+});
+
+test.after(async () => {
+  if (server)
+    await server.stop();
+  for (const d of [folder?.dir, folder?.outside])
+    if (d)
+      fs.rmSync(d, { recursive: true, force: true });
+});
+
+/// Asserts the server still answers a page and a new session.
+async function assertAlive() {
+  assert.ok(server.alive(), 'the server exited:\n' + server.output());
+  const page = await get(server.port, '/');
+  assert.equal(page.status, 200);
+  const r = await post(server, '/api/state', { session });
+  assert.ok(r.status === 200 || r.status === 404, 'state: ' + r.status);
+}
+
+test('serves the embedded page and nothing else', async () => {
+  for (const [target, type] of [['/', 'text/html'], ['/index.html', 'text/html'],
+                                ['/app.js', 'text/javascript'], ['/style.css', 'text/css']]) {
+    const r = await get(server.port, target);
+    assert.equal(r.status, 200, target);
+    assert.match(r.head, new RegExp('Content-Type: ' + type), target);
+  }
+  const traversal = [
+    '/../../../../etc/passwd', '/%2e%2e/%2e%2e/%2e%2e/etc/passwd',
+    '/..%2f..%2f..%2fetc%2fpasswd', '/%2E%2E%2F%2E%2E%2Fetc%2Fpasswd',
+    '/index.html/../../../etc/passwd', '/..\\..\\etc\\passwd', '//etc/passwd',
+    '/etc/passwd', '/web/index.html', '/tools/shaderjit/web/app.js',
+    '/Serve.cpp', '/CMakeLists.txt', '/.git/config', '/%00', '/index.html%00.js',
+    '/scene.json', '/good.c', '/api/session', '/api/../index.html',
+  ];
+  for (const target of traversal) {
+    const r = await get(server.port, target);
+    assert.ok(r.status === 404 || r.status === 400, `${target}: ${r.status}`);
+    assert.doesNotMatch(r.body, /root:|\[core\]|#pragma/, target);
+    if (r.status === 404)
+      assert.ok(JSON.parse(r.body).error, target);
+  }
+  // An absolute-form request target and a Host that is not the loopback.
+  let r = await rawRequest(server.port, `GET http://127.0.0.1:${server.port}/../etc/passwd HTTP/1.1\r\n` +
+                                        `Host: 127.0.0.1\r\nConnection: close\r\n\r\n`);
+  assert.ok(r.status >= 400 && r.status < 500, 'absolute form: ' + r.status);
+  r = await rawRequest(server.port, 'GET / HTTP/1.1\r\nHost: attacker.example:80\r\nConnection: close\r\n\r\n');
+  assert.equal(r.status, 421);
+  await assertAlive();
+});
+
+test('confines shader files to the scene folder', async () => {
+  const state = (await post(server, '/api/state', { session })).json;
+  const ids = state.shaders.map((s) => s.id);
+  assert.ok(ids.includes('shipped:phong') && ids.includes('file:good.c') &&
+            ids.includes('file:broken.c') && ids.includes('file:alias.c'), ids.join());
+  assert.ok(!ids.includes('file:escape.c'), 'a symlink out of the folder is listed');
+  assert.ok(!ids.some((id) => id.includes('inner') || id.includes('scene.json')), ids.join());
+
+  const open = (shader, object = 1) => post(server, '/api/shader', { session, object, shader });
+  const refused = {
+    'file:../good.c': 400, 'file:..': 400, 'file:/etc/passwd': 400,
+    'file:%2e%2e/etc/passwd': 400, 'file:sub/inner.c': 400, 'file:./good.c': 400,
+    'file:..%2fgood.c': 400, 'file:escape.c': 403, 'file:missing.c': 404,
+    'file:scene.json': 400, 'file:.hidden.c': 400, 'file:good.c\u0000.txt': 400,
+    'shipped:../phong': 404, 'shipped:nope': 404, '/etc/passwd': 400,
+    [`file:${folder.outside}/secret.c`]: 400,
+  };
+  for (const [shader, code] of Object.entries(refused)) {
+    const r = await open(shader);
+    assert.equal(r.status, code, `${shader}: ${r.status} ${r.buf}`);
+    assert.ok(r.json.error, shader);
+    assert.doesNotMatch(JSON.stringify(r.json), /TOPSECRET/, shader);
+  }
+
+  let r = await open('file:broken.c');
+  assert.equal(r.status, 422);
+  assert.ok(r.json.diagnostics.some((l) => /^broken\.c:2:\d+: error: /.test(l)),
+            JSON.stringify(r.json));
+  r = await open('file:alias.c');
+  assert.equal(r.status, 200, String(r.buf));
+  assert.equal(r.json.objects[1].shader, 'alias.c');
+  r = await open('shipped:texture');
+  assert.equal(r.status, 200);
+  assert.equal(r.json.objects[1].function, 'Texture');
+  r = await open('file:good.c');
+  assert.equal(r.status, 200);
+  assert.equal(r.json.objects[1].shader, 'good.c');
+  await assertAlive();
+});
+
+test('answers malformed and oversized requests with 4xx and JSON', async () => {
+  const cases = [
+    ['/api/update', '{', 400], ['/api/update', '[]', 400], ['/api/update', 'null', 400],
+    ['/api/update', '"x"', 400], ['/api/update', '', 400],
+    ['/api/update', '['.repeat(20000) + ']'.repeat(20000), 400],
+    ['/api/update', '{"a":' + '{"a":'.repeat(100) + '1' + '}'.repeat(101), 400],
+    ['/api/update', '{}', 400], ['/api/update', '{"session": 7}', 400],
+    ['/api/update', JSON.stringify({ session: 'x'.repeat(1000) }), 400],
+    ['/api/update', JSON.stringify({ session: 'nope' }), 404],
+    ['/api/session', JSON.stringify({ width: 100000, height: 2 }), 400],
+    ['/api/session', JSON.stringify({ width: 4096, height: 4096 }), 400],
+    ['/api/session', JSON.stringify({ width: 0.5, height: 2 }), 400],
+    ['/api/session', JSON.stringify({ width: 'big', height: 2 }), 400],
+    ['/api/resize', JSON.stringify({ session, width: -1, height: 2 }), 400],
+    ['/api/nothing', '{}', 404],
+  ];
+  for (const [route, body, code] of cases) {
+    const r = await post(server, route, body, { raw: true });
+    assert.equal(r.status, code, `${route} ${body.slice(0, 40)}: ${r.status} ${r.buf.subarray(0, 200)}`);
+    assert.ok(r.json && typeof r.json.error === 'string', `${route} ${body.slice(0, 40)}: JSON error`);
+  }
+  // Bodies over the limit, declared or sent.
+  let r = await post(server, '/api/update', JSON.stringify({ session, pad: 'x'.repeat(200 * 1024) }),
+                     { raw: true });
+  assert.equal(r.status, 413);
+  assert.ok(r.json.error);
+  r = await rawRequest(server.port, `POST /api/update HTTP/1.1\r\nHost: 127.0.0.1\r\n` +
+                                    `Content-Type: application/json\r\nContent-Length: 999999999\r\n` +
+                                    `Connection: close\r\n\r\n{}`);
+  assert.equal(r.status, 413);
+  // Not JSON: refused before the body is read.
+  r = await post(server, '/api/update', '{}', { raw: true, headers: { 'Content-Type': 'text/plain' } });
+  assert.equal(r.status, 415);
+  // Request lines that are not HTTP.
+  for (const text of ['GARBAGE\r\n\r\n', 'GET\r\n\r\n', '\r\n\r\n',
+                      'GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX: ' + 'y'.repeat(20000) + '\r\n\r\n',
+                      'GET /' + 'a'.repeat(20000) + ' HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n']) {
+    const g = await rawRequest(server.port, text).catch(() => ({ status: 0 }));
+    assert.ok(g.status === 0 || (g.status >= 400 && g.status < 500), `${text.slice(0, 20)}: ${g.status}`);
+  }
+  await assertAlive();
+});
+
+test('refuses unknown objects and parameters', async () => {
+  const fresh = (await post(server, '/api/session', {})).json.session;
+  let r = await post(server, '/api/update', { session: fresh, values: { red: 0.5 } });
+  assert.equal(r.status, 409, 'update before any selection');
+  r = await post(server, '/api/reset', { session: fresh });
+  assert.equal(r.status, 409, 'reset before any selection');
+  for (const [body, code] of [[{ object: 'nope' }, 404], [{ object: 99 }, 404], [{ object: -1 }, 400],
+                              [{ object: 1.5 }, 400], [{ object: null }, 400], [{ x: 9999, y: 1 }, 400],
+                              [{ x: 'a', y: 1 }, 400], [{}, 400]]) {
+    r = await post(server, '/api/select', { session, ...body });
+    assert.equal(r.status, code, JSON.stringify(body) + ': ' + r.buf);
+    assert.ok(r.json.error);
+  }
+  r = await post(server, '/api/select', { session, object: 'ball' });
+  assert.equal(r.status, 200);
+  assert.equal(r.json.selected, 1);
+  for (const [body, code] of [[{ values: { nope: 1 } }, 404], [{ params: ['nope'] }, 404],
+                              [{ params: [] }, 400], [{ params: 'red' }, 400], [{ params: [1] }, 400],
+                              [{ values: { red: 'x' } }, 400], [{ values: { red: null } }, 400],
+                              [{ values: [1, 2] }, 400], [{ reshade: 'yes' }, 400]]) {
+    r = await post(server, '/api/update', { session, ...body });
+    assert.equal(r.status, code, JSON.stringify(body) + ': ' + r.buf);
+    assert.ok(r.json.error, JSON.stringify(body));
+  }
+  // Not finite: JSON has no infinity, but 1e999 overflows to one.
+  r = await post(server, '/api/update', `{"session": "${session}", "values": {"red": 1e999}}`,
+                 { raw: true });
+  assert.equal(r.status, 400, String(r.buf));
+  r = await post(server, '/api/shader', { session, object: 7, shader: 'shipped:phong' });
+  assert.equal(r.status, 404);
+  // A good update still works, and frames have the documented layout.
+  r = await post(server, '/api/update', { session, params: ['red'], values: { red: 0.25 } });
+  assert.equal(r.status, 200);
+  const f = parseFrame(r.buf);
+  assert.equal(f.pixels.length, f.header.w * f.header.h * 4);
+  assert.equal(f.header.values[0], 0.25);
+  await assertAlive();
+});
+
+test('serves concurrent clients without crashing or deadlocking', async () => {
+  const t0 = Date.now();
+  // More sessions than the cap (3): the oldest are evicted, their requests
+  // answered 404, and nothing breaks.
+  const sessions = [];
+  for (let k = 0; k < 5; k++) {
+    const r = await post(server, '/api/session', { width: 64, height: 48 });
+    assert.equal(r.status, 200);
+    sessions.push(r.json.session);
+  }
+  const live = sessions.slice(-3);
+  await Promise.all(live.map((s) => post(server, '/api/select', { session: s, object: 'floor' })));
+  const statuses = new Map();
+  const requests = [];
+  for (let round = 0; round < 12; round++)
+    for (const s of sessions) {
+      const values = { amplitude: (round * 3) % 40 };
+      requests.push(post(server, '/api/update', { session: s, params: ['amplitude'], values }));
+      requests.push(post(server, '/api/update', { session: s, values: { ks: round / 12 } }));
+      if (round % 4 === 0) {
+        requests.push(post(server, '/api/frame', { session: s }));
+        requests.push(post(server, '/api/state', { session: s }));
+        requests.push(get(server.port, '/app.js'));
+      }
+    }
+  requests.push(post(server, '/api/resize', { session: live[0], width: 80, height: 60 }));
+  requests.push(post(server, '/api/reset', { session: live[1] }));
+  const results = await Promise.all(requests.map((p) => p.catch((e) => ({ status: 'error: ' + e.message }))));
+  for (const r of results)
+    statuses.set(r.status, (statuses.get(r.status) || 0) + 1);
+  for (const code of statuses.keys())
+    assert.ok([200, 404].includes(code), 'unexpected answers: ' + JSON.stringify([...statuses]));
+  assert.ok((statuses.get(200) || 0) > 0);
+  // The live sessions answered every request.
+  for (const s of live) {
+    const r = await post(server, '/api/update', { session: s, values: { amplitude: 7 } });
+    assert.equal(r.status, 200);
+    assert.equal(parseFrame(r.buf).header.values[10], 7);
+  }
+  assert.ok(Date.now() - t0 < 120000, 'the concurrent round took too long');
+  await assertAlive();
+});
