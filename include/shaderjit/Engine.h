@@ -97,6 +97,11 @@ struct SpecializationInfo {
   /// True when splitting failed and the reader is the unspecialized shader
   /// (always correct, never faster); Reason says why.
   bool Unspecialized = false;
+  /// True when the split reader would save too little to pay for reading
+  /// its cache, so the reader is the unspecialized shader and the loader
+  /// does nothing (DESIGN.md: never slower than the original); Reason says
+  /// by how much.
+  bool ReaderIsOriginal = false;
   std::string Reason;
   SpecializeTimings Timings;
   /// Shader source positions (line, column) of computations that depend on

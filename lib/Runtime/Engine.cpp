@@ -39,7 +39,7 @@ namespace shaderjit {
 
 namespace {
 
-constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '2'};
+constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '3'};
 
 double secondsSince(std::chrono::steady_clock::time_point T0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
@@ -75,6 +75,7 @@ nlohmann::json toJson(const SpecializationInfo &I, bool HasLoader) {
           {"bytes_per_pixel", I.BytesPerPixel},
           {"reader_input_bytes", I.ReaderInputBytes},
           {"unspecialized", I.Unspecialized},
+          {"reader_is_original", I.ReaderIsOriginal},
           {"reason", I.Reason},
           {"marks", I.DependentMarks},
           {"has_loader", HasLoader}};
@@ -100,6 +101,7 @@ bool fromJson(const std::string &Text, SpecializationInfo &I, bool &HasLoader) {
     I.BytesPerPixel = J.at("bytes_per_pixel").get<unsigned>();
     I.ReaderInputBytes = J.at("reader_input_bytes").get<unsigned>();
     I.Unspecialized = J.at("unspecialized").get<bool>();
+    I.ReaderIsOriginal = J.at("reader_is_original").get<bool>();
     I.Reason = J.at("reason").get<std::string>();
     I.DependentMarks =
         J.at("marks").get<std::vector<std::pair<unsigned, unsigned>>>();

@@ -6,7 +6,10 @@
 ///    of P with "shaderjit.dependent".
 /// 2. Run the caching analysis and split sj.shade into sj.loader and
 ///    sj.reader with their cache layout (lib/Analysis, lib/Transforms).
-/// 3. Wrap both in pixel loops (buildKernel) and compile them in one JIT
+/// 3. If the reader is estimated to cost more than 85% of the original
+///    (estimateCost), it would not pay for reading its cache: the reader is
+///    then the original and the loader does nothing.
+/// 4. Wrap both in pixel loops (buildKernel) and compile them in one JIT
 ///    module. If splitting fails, the reader is the unspecialized shader and
 ///    the loader does nothing: slower, never wrong.
 ///
@@ -39,6 +42,10 @@ using namespace llvm;
 namespace shaderjit {
 
 namespace {
+
+/// A reader estimated to cost more than this fraction of the original is
+/// replaced by the original.
+constexpr double MaxReaderCostRatio = 0.85;
 
 double secondsSince(std::chrono::steady_clock::time_point T0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
@@ -205,7 +212,33 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   std::vector<std::string> Names;
   Expected<SplitResult> Split =
       splitShader(*F, FAM, "sj.loader", "sj.reader");
+  // Never slower than the original: a reader that saves little would lose
+  // it to the cache's memory traffic.
   if (Split) {
+    double ReaderCost = estimateCost(*Split->Reader);
+    double OriginalCost = estimateCost(*F);
+    if (ReaderCost > MaxReaderCostRatio * OriginalCost) {
+      char Buf[160];
+      snprintf(Buf, sizeof(Buf),
+               "the reader would cost %.0f%% of the original shader "
+               "(estimated), too little saving to read a %u-byte cache",
+               100 * ReaderCost / OriginalCost,
+               Split->Layout.bytesPerPixel());
+      Info.ReaderIsOriginal = true;
+      Info.Reason = Buf;
+      if (Options.KeepIR) {
+        Info.LoaderIR = printFunction(*Split->Loader);
+        Info.ReaderIR = printFunction(*Split->Reader);
+      }
+      Split->Loader->eraseFromParent();
+      Split->Reader->eraseFromParent();
+      FAM.clear();
+      buildKernel(*M, *F, ReaderKernelName, KernelKind::Original, 0, KOpts);
+      Names = {ReaderKernelName};
+      Info.ReaderInputBytes = 24;
+    }
+  }
+  if (Split && !Info.ReaderIsOriginal) {
     for (const CachePlane &P : Split->Layout.Planes) {
       CacheSlotInfo Slot;
       Slot.ElemBytes = P.ElemBytes;
@@ -236,7 +269,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
     buildKernel(*M, *Split->Reader, ReaderKernelName, KernelKind::Reader,
                 NumPlanes, KOpts);
     Names = {LoaderKernelName, ReaderKernelName};
-  } else {
+  } else if (!Split) {
     Info.Unspecialized = true;
     Info.Reason = toString(Split.takeError());
     Info.ReaderInputBytes = 24;

@@ -33,17 +33,22 @@
 #include "Analysis/CachingAnalysis.h"
 #include "Frontend/ShadeABI.h"
 
+#include "llvm/Analysis/LoopInfo.h"
 #include "llvm/Analysis/PostDominators.h"
 #include "llvm/IR/CFG.h"
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/InstIterator.h"
+#include "llvm/IR/Dominators.h"
 #include "llvm/IR/Instructions.h"
+#include "llvm/IR/IntrinsicInst.h"
 #include "llvm/IR/Module.h"
 #include "llvm/IR/Verifier.h"
 #include "llvm/Support/raw_ostream.h"
 #include "llvm/Transforms/Utils/Cloning.h"
 #include "llvm/Transforms/Utils/Local.h"
 #include "llvm/Transforms/Utils/ValueMapper.h"
+
+#include <cmath>
 
 using namespace llvm;
 
@@ -335,6 +340,52 @@ Expected<SplitResult> splitShader(Function &F, FunctionAnalysisManager &FAM,
   R.Loader = *Loader;
   R.Reader = *Reader;
   return R;
+}
+
+double estimateCost(Function &F) {
+  DominatorTree DT(F);
+  LoopInfo LI(DT);
+  double Cost = 0;
+  for (BasicBlock &BB : F) {
+    double Weight = std::pow(8.0, LI.getLoopDepth(&BB));
+    for (Instruction &I : BB) {
+      double C = 1;
+      if (auto *II = dyn_cast<IntrinsicInst>(&I)) {
+        switch (II->getIntrinsicID()) {
+        case Intrinsic::pow:
+        case Intrinsic::exp:
+        case Intrinsic::exp2:
+        case Intrinsic::log:
+        case Intrinsic::log2:
+        case Intrinsic::log10:
+        case Intrinsic::sin:
+        case Intrinsic::cos:
+          C = 20;
+          break;
+        case Intrinsic::sqrt:
+          C = 8;
+          break;
+        default:
+          C = 2;
+          break;
+        }
+      } else if (isa<CallBase>(I)) {
+        C = 20;
+      } else if (I.getOpcode() == Instruction::FDiv ||
+                 I.getOpcode() == Instruction::FRem ||
+                 I.getOpcode() == Instruction::SDiv ||
+                 I.getOpcode() == Instruction::UDiv ||
+                 I.getOpcode() == Instruction::SRem ||
+                 I.getOpcode() == Instruction::URem) {
+        C = 8;
+      } else if (isa<PHINode>(I) || isa<BranchInst>(I) ||
+                 isa<InsertValueInst>(I) || isa<GetElementPtrInst>(I)) {
+        C = 0.5;
+      }
+      Cost += C * Weight;
+    }
+  }
+  return Cost;
 }
 
 PreservedAnalyses SplitShaderPass::run(Function &F,

@@ -30,6 +30,12 @@ llvm::Expected<SplitResult> splitShader(llvm::Function &F,
                                         const llvm::Twine &LoaderName,
                                         const llvm::Twine &ReaderName);
 
+/// A static estimate of one call's cost, for choosing between a reader and
+/// the original: instructions weighted by kind (math calls and divisions
+/// dear, the rest one each), those in loops counted as if each loop ran
+/// eight times.
+double estimateCost(llvm::Function &F);
+
 /// `shaderjit-split`: adds `<F>.loader` and `<F>.reader` for every function
 /// with a "shaderjit.dependent" argument.
 class SplitShaderPass : public llvm::PassInfoMixin<SplitShaderPass> {

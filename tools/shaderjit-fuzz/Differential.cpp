@@ -141,6 +141,8 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
   const Specialization &Sp = **Spec;
   Res.Unspecialized = Sp.info().Unspecialized;
   Res.Reason = Sp.info().Reason;
+  Res.CacheBytes = Sp.info().BytesPerPixel;
+  Res.CacheSlots = unsigned(Sp.info().Slots.size());
   for (size_t Obj = 0; Obj < F.Spans.size(); ++Obj) {
     const PixelSpan &Span = F.Spans[Obj];
     if (Span.size() == 0)

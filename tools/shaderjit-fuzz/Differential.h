@@ -89,6 +89,8 @@ struct CaseResult {
   uint64_t Comparisons = 0; ///< pixels compared (three doubles each)
   bool Unspecialized = false;
   std::string Reason;       ///< why, when Unspecialized
+  unsigned CacheBytes = 0;      ///< SpecializationInfo::BytesPerPixel
+  unsigned CacheSlots = 0;
   double SpecializeSeconds = 0; ///< specialize() itself
   double RunSeconds = 0;        ///< loaders, readers and originals
 };

@@ -123,6 +123,45 @@ private:
   unsigned EarlyExitsLeft = 0;
   unsigned MaxCap = 12;
 
+  /// Swarm testing (Groce et al., ISSTA 2012): each shader weights the
+  /// statement kinds differently and leaves some expression families out,
+  /// so that the shaders differ in kind, not only in detail.
+  enum StmtKind { SDecl, SAssign, SIf, SLoop, SExit, SOutput, SHelperReturn,
+                  NumStmtKinds };
+  unsigned Weights[NumStmtKinds] = {28, 28, 18, 14, 4, 2, 3};
+  bool NoNoise = false, NoTranscendental = false, NoVecOps = false,
+       NoTernary = false, NoShaping = false;
+  unsigned MaxBlockDepth = 3, MaxLoopDepth = 2;
+
+  void chooseSwarm() {
+    MaxBlockDepth = Opts.MaxBlockDepth;
+    MaxLoopDepth = Opts.MaxLoopDepth;
+    if (!Opts.Swarm)
+      return;
+    const unsigned Mul[] = {0, 1, 2, 4};
+    for (unsigned K = 0; K < NumStmtKinds; ++K) {
+      unsigned M = Mul[R.below(4)];
+      if ((K == SDecl || K == SAssign) && M == 0)
+        M = 1;
+      Weights[K] = Weights[K] * M / 2;
+    }
+    NoNoise = R.chance(25);
+    NoTranscendental = R.chance(25);
+    NoVecOps = R.chance(25);
+    NoTernary = R.chance(25);
+    NoShaping = R.chance(25);
+    MaxBlockDepth = unsigned(R.range(1, Opts.MaxBlockDepth));
+    MaxLoopDepth = unsigned(R.range(1, Opts.MaxLoopDepth));
+  }
+
+  bool doubleCaseOff(uint64_t Case) const {
+    return ((Case == 18 || Case == 19) && NoNoise) ||
+           (((Case >= 8 && Case <= 12) || Case == 24) && NoTranscendental) ||
+           ((Case == 20 || Case == 21) && NoVecOps) ||
+           (Case == 22 && NoTernary) ||
+           (Case >= 14 && Case <= 17 && NoShaping);
+  }
+
   //===--- Output and scopes ---------------------------------------------===//
 
   void line(const std::string &S) {
@@ -264,7 +303,12 @@ private:
     if (D == 0 || R.chance(25))
       return doubleLeaf();
     unsigned Sub = D - 1;
-    switch (R.below(26)) {
+    uint64_t Case = R.below(26);
+    for (int Try = 0; Try < 3 && doubleCaseOff(Case); ++Try)
+      Case = R.below(26);
+    if (doubleCaseOff(Case))
+      return doubleLeaf();
+    switch (Case) {
     case 0:
     case 1:
     case 2:
@@ -677,19 +721,37 @@ private:
 
   void genStatement() {
     --StmtBudget;
-    bool CanNest = BlockDepth < Opts.MaxBlockDepth && StmtBudget > 2;
-    unsigned K = unsigned(R.below(100));
-    if (K < 28)
-      return genDecl();
-    if (K < 56)
+    bool CanNest = BlockDepth < MaxBlockDepth && StmtBudget > 2;
+    unsigned W[NumStmtKinds];
+    std::copy(std::begin(Weights), std::end(Weights), W);
+    if (!CanNest)
+      W[SIf] = W[SLoop] = 0;
+    if (LoopDepth >= MaxLoopDepth)
+      W[SLoop] = 0;
+    if (!InShader || EarlyExitsLeft == 0)
+      W[SExit] = 0;
+    if (!InShader)
+      W[SOutput] = 0;
+    if (InShader || BlockDepth == 0)
+      W[SHelperReturn] = 0;
+    unsigned Total = 0;
+    for (unsigned X : W)
+      Total += X;
+    if (Total == 0)
       return genAssign();
-    if (K < 74 && CanNest)
+    unsigned K = unsigned(R.below(Total)), Kind = 0;
+    while (K >= W[Kind])
+      K -= W[Kind++];
+    switch (Kind) {
+    case SDecl:
+      return genDecl();
+    case SIf:
       return genIf();
-    if (K < 88 && CanNest && LoopDepth < Opts.MaxLoopDepth)
+    case SLoop:
       return genLoop();
-    if (K < 92 && InShader && EarlyExitsLeft > 0)
+    case SExit:
       return genEarlyExit();
-    if (K < 94 && InShader) {
+    case SOutput:
       // An output that a later one may override.
       line("if (" + genCond(exprDepth()) + ") {");
       ++Indent;
@@ -697,10 +759,11 @@ private:
       --Indent;
       line("}");
       return;
-    }
-    if (K < 97 && !InShader && BlockDepth > 0)
+    case SHelperReturn:
       return genHelperReturn();
-    return genAssign();
+    default:
+      return genAssign();
+    }
   }
 
   //===--- Functions ------------------------------------------------------===//
@@ -771,6 +834,7 @@ GeneratedShader Generator::run() {
   GeneratedShader G;
   G.Seed = Seed;
   G.Name = "Fuzz" + std::to_string(Seed);
+  chooseSwarm();
   genParams();
   line("/* shaderjit-fuzz seed " + std::to_string(Seed) + " */");
   for (const GeneratedParam &P : Params)
@@ -843,11 +907,13 @@ GeneratedShader Generator::run() {
     StdDecl("eye_vector", "VecNormalize(VecSub(eye_position, world_position))");
 
   HelperCallsLeft = unsigned(R.range(0, 6));
-  EarlyExitsLeft = R.chance(30) ? 1 : 0;
+  EarlyExitsLeft = unsigned(R.range(0, 2));
+  // Now and then a big one.
+  unsigned Scale = Opts.Swarm && R.chance(15) ? 2 : 1;
   StmtBudget = int(R.range(Opts.MinTopStatements * 2,
-                           Opts.MaxTopStatements * 3));
+                           Opts.MaxTopStatements * 3 * Scale));
   unsigned NTop = unsigned(R.range(Opts.MinTopStatements,
-                                   Opts.MaxTopStatements));
+                                   Opts.MaxTopStatements * Scale));
   for (unsigned K = 0; K < NTop && (StmtBudget > 0 || K < Opts.MinTopStatements);
        ++K)
     genStatement();

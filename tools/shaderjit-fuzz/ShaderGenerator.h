@@ -58,16 +58,21 @@ struct GeneratorOptions {
   /// Statements at the top level of the shader body (before the output).
   unsigned MinTopStatements = 6;
   unsigned MaxTopStatements = 18;
-  /// Nesting of blocks (if bodies, loop bodies).
-  unsigned MaxBlockDepth = 3;
-  /// Nesting of loops.
-  unsigned MaxLoopDepth = 2;
+  /// Nesting of blocks (if bodies, loop bodies): the most a shader may
+  /// have; with Swarm each shader draws its own limit up to this.
+  unsigned MaxBlockDepth = 4;
+  /// Nesting of loops (likewise).
+  unsigned MaxLoopDepth = 3;
   /// Nesting of expressions.
   unsigned MaxExprDepth = 3;
   /// Generate atan2 calls. Off: the front end rejects every shader that
   /// calls atan2 ("internal error: the canonical shader still calls
   /// 'atan2'"; unittests/Fuzz/regressions/001-atan2-rejected.c).
   bool UseAtan2 = false;
+  /// Swarm testing: per shader, random weights of the statement kinds, some
+  /// expression families left out, random nesting limits, and now and then a
+  /// shader twice the usual size.
+  bool Swarm = true;
 };
 
 struct GeneratedParam {

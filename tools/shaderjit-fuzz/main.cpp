@@ -91,6 +91,7 @@ struct Stats {
   uint64_t Shaders = 0, Passed = 0, Failed = 0, Rejected = 0;
   uint64_t Sets = 0, Unspecialized = 0, Comparisons = 0;
   uint64_t ShadersWithFallback = 0;
+  uint64_t SetsWithCache = 0, CacheBytes = 0, MaxCacheBytes = 0;
   std::map<Verdict, uint64_t> Failures;
   struct Fallback {
     uint64_t Count = 0;
@@ -282,6 +283,12 @@ int runFuzz(const Options &O) {
           ++St.Sets;
           St.Comparisons += Res.Comparisons;
           St.SpecializeSeconds += Res.SpecializeSeconds;
+          if (Res.CacheBytes) {
+            ++St.SetsWithCache;
+            St.CacheBytes += Res.CacheBytes;
+            St.MaxCacheBytes = std::max<uint64_t>(St.MaxCacheBytes,
+                                                  Res.CacheBytes);
+          }
           St.RunSeconds += Res.RunSeconds;
           if (Res.Unspecialized) {
             ++St.Unspecialized;
@@ -340,6 +347,10 @@ int runFuzz(const Options &O) {
   std::cout << "  parameter sets: " << St.Sets << " (" << St.Unspecialized
             << " unspecialized, in " << St.ShadersWithFallback
             << " shaders)\n";
+  std::cout << "  sets with a per-pixel cache: " << St.SetsWithCache
+            << " (mean "
+            << (St.SetsWithCache ? St.CacheBytes / St.SetsWithCache : 0)
+            << " bytes per pixel, max " << St.MaxCacheBytes << ")\n";
   std::cout << "  pixel comparisons: " << St.Comparisons
             << " (three doubles each)\n";
   for (const auto &[V, N] : St.Failures)

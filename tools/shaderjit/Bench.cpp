@@ -376,7 +376,9 @@ std::string msStats(const Json &S) {
          "–" + ms(S["max"].get<double>()) + ")";
 }
 
-std::string ratio(double V) { return V >= 10 ? fmt("%.1f", V) : fmt("%.2f", V); }
+std::string ratio(double V) {
+  return V >= 10 ? fmt("%.1f", V) : fmt("%.2f", V);
+}
 
 /// A target's entry in results.json and results.md.
 Json target(std::string Name, std::string Goal, double Measured,

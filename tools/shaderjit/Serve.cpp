@@ -426,6 +426,9 @@ struct ViewerSession {
   /// The unspecialized shader's time on the selected object, measured on
   /// selection and on every frame it shades.
   double OriginalMs = 0;
+  /// The parameter set whose reader shaded the last frame (empty: the
+  /// unspecialized shader did).
+  std::vector<std::string> FrameParams;
   bool SpecFailed = false;
   std::vector<std::string> SpecDiagnostics;
   uint64_t Updates = 0;
@@ -476,6 +479,22 @@ private:
   json frameHeader(const ViewerSession &V, double StartMs) const;
   void sendFrame(const ViewerSession &V, json Header, Rect R,
                  httplib::Response &Res) const;
+  /// A parameter set is selected and its compile has not finished.
+  static bool compiling(const ViewerSession &V) {
+    return !V.S->selectedParams().empty() && !V.S->specializationReady();
+  }
+  /// Records what shaded the last frame and encodes the object's pixels.
+  void shaded(ViewerSession &V) {
+    ++V.Updates;
+    const FrameStats &F = V.S->lastFrame();
+    if (F.Specialized)
+      V.FrameParams = V.S->selectedParams();
+    else {
+      V.FrameParams.clear();
+      V.OriginalMs = F.ShadeSeconds * 1e3;
+    }
+    Encoder.encode(V.S->image(), V.SelPixels, V.RGBA);
+  }
   size_t selectedIndex(const ViewerSession &V) const {
     if (V.Selected < 0)
       raise(409, "select an object first");
@@ -603,6 +622,7 @@ void Viewer::select(ViewerSession &V, int K) {
     raise(500, "cannot shade '" + V.S->objects()[K].Name + "'",
           diagnosticLines(St.diagnostics()));
   V.OriginalMs = V.S->lastFrame().ShadeSeconds * 1e3;
+  V.FrameParams.clear();
 }
 
 json Viewer::describeObject(const ViewerSession &V, size_t K) const {
@@ -633,8 +653,6 @@ json Viewer::state(const ViewerSession &V) const {
   json Objects = json::array();
   for (size_t K = 0; K < V.S->objects().size(); ++K)
     Objects.push_back(describeObject(V, K));
-  bool Compiling = !V.S->selectedParams().empty() && !V.S->specialization() &&
-                   !V.SpecFailed;
   return {{"session", V.Id},
           {"scene", SceneName},
           {"width", G.Width},
@@ -643,7 +661,7 @@ json Viewer::state(const ViewerSession &V) const {
           {"selected", V.Selected < 0 ? json(nullptr) : json(V.Selected)},
           {"params", V.Selected < 0 ? json::array()
                                     : json(V.S->selectedParams())},
-          {"compiling", V.Selected >= 0 && Compiling},
+          {"compiling", V.Selected >= 0 && compiling(V)},
           {"originalMs", V.OriginalMs},
           {"shaders", Catalog.list()},
           {"shaderFolder", Catalog.folder().empty() ? json(nullptr)
@@ -656,15 +674,14 @@ json Viewer::state(const ViewerSession &V) const {
 json Viewer::frameHeader(const ViewerSession &V, double StartMs) const {
   const FrameStats &F = V.S->lastFrame();
   double ShadeMs = F.ShadeSeconds * 1e3;
-  bool Compiling = !V.S->selectedParams().empty() && !V.S->specialization() &&
-                   !V.SpecFailed;
   json H = {{"object", V.Selected},
             {"values", V.Selected < 0
                            ? json::array()
                            : json(V.S->objects()[V.Selected].Params)},
             {"params", V.S->selectedParams()},
-            {"compiling", Compiling},
+            {"compiling", compiling(V)},
             {"specialized", F.Specialized},
+            {"frameParams", V.FrameParams},
             {"ranLoader", F.RanLoader},
             {"loaderMs", F.LoaderSeconds * 1e3},
             {"shadeMs", ShadeMs},
@@ -904,10 +921,7 @@ void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
     if (!St)
       raise(500, "cannot shade", diagnosticLines(St.diagnostics()));
   }
-  ++V->Updates;
-  if (!V->S->lastFrame().Specialized)
-    V->OriginalMs = V->S->lastFrame().ShadeSeconds * 1e3;
-  Encoder.encode(V->S->image(), V->SelPixels, V->RGBA);
+  shaded(*V);
   sendFrame(*V, frameHeader(*V, msSince(T0)), V->SelRect, Res);
 }
 
@@ -924,10 +938,7 @@ void Viewer::handleReset(const json &B, httplib::Response &Res) {
     if (!St)
       raise(500, "cannot shade", diagnosticLines(St.diagnostics()));
   }
-  ++V->Updates;
-  if (!V->S->lastFrame().Specialized)
-    V->OriginalMs = V->S->lastFrame().ShadeSeconds * 1e3;
-  Encoder.encode(V->S->image(), V->SelPixels, V->RGBA);
+  shaded(*V);
   sendFrame(*V, frameHeader(*V, msSince(T0)), V->SelRect, Res);
 }
 

@@ -68,6 +68,9 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
   for (const std::string &P : Info.Params)
     Set += (Set.empty() ? "" : ", ") + P;
   printf("%s specialized on {%s}\n\n", (*S)->name().c_str(), Set.c_str());
+  if (Info.ReaderIsOriginal)
+    printf("the reader is the unspecialized shader: %s\n\n",
+           Info.Reason.c_str());
   if (Info.Unspecialized)
     printf("not split (%s): the reader is the unspecialized shader\n\n",
            Info.Reason.c_str());

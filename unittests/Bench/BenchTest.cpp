@@ -49,7 +49,8 @@ void expectStats(const Json &S, const std::string &Where) {
   EXPECT_GE(S["runs"].get<int>(), 1) << Where;
 }
 
-void expectPositive(const Json &Row, const char *Key, const std::string &Where) {
+void expectPositive(const Json &Row, const char *Key,
+                    const std::string &Where) {
   ASSERT_TRUE(Row.contains(Key) && Row[Key].is_number()) << Where << "." << Key;
   double V = Row[Key].get<double>();
   EXPECT_TRUE(std::isfinite(V) && V > 0) << Where << "." << Key << " = " << V;

@@ -222,7 +222,7 @@
     }
   }
 
-  let wasCompiling = false;
+  let reshadedFor = null;  // the set a reshade was last asked for
 
   async function sendUpdate(p) {
     const st = viewer.state;
@@ -258,17 +258,20 @@
     renderStats(h, tripMs);
     if (h.diagnostics)
       showDiagnostics(h.diagnostics);
-    // The specialization finished compiling after the last frame: reshade
-    // so the loader runs and the reader shows.
+    // While the specialization compiles, ask now and then; once it is
+    // ready and the last frame did not come from its reader, reshade (once
+    // per set) so the loader runs and the reader shows.
+    const set = JSON.stringify(h.params);
     if (h.compiling) {
       setTimeout(() => {
         if (!busy && !pending && !queue.length)
           requestUpdate({});
       }, 250);
-    } else if (wasCompiling && h.params.length && !h.specialized) {
+    } else if (h.params.length && JSON.stringify(h.frameParams) !== set &&
+               !h.diagnostics && reshadedFor !== set) {
+      reshadedFor = set;
       requestUpdate({reshade: true});
     }
-    wasCompiling = h.compiling;
   }
 
   // ------------------------------------------------------------------ panel
@@ -498,7 +501,7 @@
     enqueue(() => withSession(async () => {
       adoptState(await api('select', {session: viewer.session, x, y}));
       viewer.lastLoaderMs = null;
-      wasCompiling = false;
+      reshadedFor = null;
       const o = selectedObject();
       setStatus(o ? 'selected ' + o.name : '');
       if (o)
