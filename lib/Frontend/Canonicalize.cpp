@@ -27,6 +27,7 @@
 ///
 //===----------------------------------------------------------------------===//
 
+#include "Frontend/AnalysisManagers.h"
 #include "Frontend/Frontend.h"
 #include "Frontend/ShadeABI.h"
 
@@ -282,15 +283,7 @@ Error canonicalizeShader(Module &M, const ShaderInterface &Iface) {
       defineUndefinedBehaviour(F);
 
   PassBuilder PB;
-  LoopAnalysisManager LAM;
-  FunctionAnalysisManager FAM;
-  CGSCCAnalysisManager CGAM;
-  ModuleAnalysisManager MAM;
-  PB.registerModuleAnalyses(MAM);
-  PB.registerCGSCCAnalyses(CGAM);
-  PB.registerFunctionAnalyses(FAM);
-  PB.registerLoopAnalyses(LAM);
-  PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+  AnalysisManagers AM(PB);
 
   FunctionPassManager FPM;
   FPM.addPass(SROAPass(SROAOptions::ModifyCFG));
@@ -311,7 +304,7 @@ Error canonicalizeShader(Module &M, const ShaderInterface &Iface) {
   MPM.addPass(GlobalDCEPass());
   MPM.addPass(createModuleToFunctionPassAdaptor(std::move(FPM)));
   MPM.addPass(GlobalDCEPass());
-  MPM.run(M, MAM);
+  MPM.run(M, AM.MAM);
 
   Function *F = M.getFunction(shadeabi::ShadeFunction);
   if (!F)

@@ -17,6 +17,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "JIT/JIT.h"
+#include "Frontend/AnalysisManagers.h"
 
 #include "llvm/Analysis/TargetLibraryInfo.h"
 #include "llvm/ExecutionEngine/Orc/ExecutionUtils.h"
@@ -213,24 +214,17 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
   PTO.LoopVectorization = true;
   PTO.SLPVectorization = true;
   PassBuilder PB(TM->get(), PTO);
-  LoopAnalysisManager LAM;
-  FunctionAnalysisManager FAM;
-  CGSCCAnalysisManager CGAM;
-  ModuleAnalysisManager MAM;
   Triple TT(M.getTargetTriple());
   TargetLibraryInfoImpl TLII(TT);
   if (Mode == MathMode::Fast)
     TLII.addVectorizableFunctionsFromVecLib(TargetLibraryInfoImpl::LIBMVEC_X86,
                                             TT);
   // Registered before the defaults so that it is the one used.
-  FAM.registerPass([&] { return TargetLibraryAnalysis(TLII); });
-  PB.registerModuleAnalyses(MAM);
-  PB.registerCGSCCAnalyses(CGAM);
-  PB.registerFunctionAnalyses(FAM);
-  PB.registerLoopAnalyses(LAM);
-  PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+  AnalysisManagers AM(PB, [&](FunctionAnalysisManager &FAM) {
+    FAM.registerPass([&] { return TargetLibraryAnalysis(TLII); });
+  });
   ModulePassManager MPM = PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3);
-  MPM.run(M, MAM);
+  MPM.run(M, AM.MAM);
 }
 
 Expected<std::unique_ptr<CompiledModule>>

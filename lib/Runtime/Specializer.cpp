@@ -16,6 +16,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "Analysis/CachingAnalysis.h"
+#include "Frontend/AnalysisManagers.h"
 #include "Frontend/Frontend.h"
 #include "Frontend/ShadeABI.h"
 #include "JIT/JIT.h"
@@ -196,22 +197,14 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
 
   PassBuilder PB;
   registerShaderjitPasses(PB);
-  LoopAnalysisManager LAM;
-  FunctionAnalysisManager FAM;
-  CGSCCAnalysisManager CGAM;
-  ModuleAnalysisManager MAM;
-  PB.registerModuleAnalyses(MAM);
-  PB.registerCGSCCAnalyses(CGAM);
-  PB.registerFunctionAnalyses(FAM);
-  PB.registerLoopAnalyses(LAM);
-  PB.crossRegisterProxies(LAM, FAM, CGAM, MAM);
+  AnalysisManagers AM(PB);
 
   KernelOptions KOpts;
   KOpts.Mode = Options.Kernel.Fast ? MathMode::Fast : MathMode::Exact;
   KOpts.DoubleOutput = Options.Kernel.DoubleOutput;
   std::vector<std::string> Names;
   Expected<SplitResult> Split =
-      splitShader(*F, FAM, "sj.loader", "sj.reader");
+      splitShader(*F, AM.FAM, "sj.loader", "sj.reader");
   // Never slower than the original: a reader that saves little would lose
   // it to the cache's memory traffic.
   if (Split) {
@@ -232,7 +225,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       }
       Split->Loader->eraseFromParent();
       Split->Reader->eraseFromParent();
-      FAM.clear();
+      AM.FAM.clear();
       buildKernel(*M, *F, ReaderKernelName, KernelKind::Original, 0, KOpts);
       Names = {ReaderKernelName};
       Info.ReaderInputBytes = 24;
@@ -278,16 +271,16 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   }
   if (Options.KeepIR) {
     raw_string_ostream OS(Info.Classification);
-    FAM.getResult<CachingAnalysis>(*F).print(OS, *F);
+    AM.FAM.getResult<CachingAnalysis>(*F).print(OS, *F);
   }
-  const DependenceInfo &Deps = FAM.getResult<DependenceAnalysis>(*F);
+  const DependenceInfo &Deps = AM.FAM.getResult<DependenceAnalysis>(*F);
   std::set<std::pair<unsigned, unsigned>> Marks;
   for (Instruction &I : instructions(*F))
     if (Deps.isDependent(&I) && !isa<PHINode>(I) && !I.isTerminator())
       if (auto Loc = shaderLocation(I, S.fileName()); Loc.first)
         Marks.insert(Loc);
   Info.DependentMarks.assign(Marks.begin(), Marks.end());
-  FAM.clear();
+  AM.FAM.clear();
   // Debug locations served the explanation; code generation needs none.
   StripDebugInfo(*M);
   Info.Timings.Analysis = secondsSince(T0);

@@ -34,6 +34,8 @@ int runInfo(const std::string &Path) {
            P.Type == ParamInfo::Kind::Int ? "int" : "double",
            P.HasDefault ? formatNumber(P.Default).c_str() : "-", Range.c_str());
   }
+  printf("front end: clang %.1f ms, canonicalization %.1f ms\n",
+         Sh.timings().Clang * 1e3, Sh.timings().Canonicalize * 1e3);
   return 0;
 }
 
