@@ -12,8 +12,11 @@ endif()
 option(SHADERJIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SHADERJIT_LIBFUZZER "Build the libFuzzer target (needs clang)" OFF)
 if(SHADERJIT_SANITIZE)
+  # -fsanitize=function checks a signature word in front of every function
+  # called through a pointer; JIT'd kernels have none.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+    -fno-sanitize-recover=undefined
+    $<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=function>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -11,7 +11,12 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
   python3-matplotlib
   libclang-rt-19-dev
+  chromium
 )
+# The viewer's tests run in Node.js (npm installs their packages). A Node.js
+# that is already there (say from NodeSource, with its own npm) is kept.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -22,6 +22,7 @@ add_subdirectory(Runtime)
 add_subdirectory(Tool)
 add_subdirectory(Fuzz)
 add_subdirectory(Bench)
+add_subdirectory(Viewer)
 
 # The embedding example of docs/embedding.md, built against the installed
 # package.

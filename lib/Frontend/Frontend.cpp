@@ -241,6 +241,10 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
     return Diags;
   }
 
+  // The driver asks clang to leak its AST and friends at exit, as a command
+  // would; a library compiles many shaders in one process.
+  Inv->getFrontendOpts().DisableFree = false;
+  Inv->getCodeGenOpts().DisableFree = false;
   clang::CompilerInstance CI;
   CI.setInvocation(Inv);
   CI.createDiagnostics(&Consumer, /*ShouldOwnClient=*/false);

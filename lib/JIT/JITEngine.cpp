@@ -20,6 +20,7 @@
 #include "Frontend/AnalysisManagers.h"
 
 #include "llvm/Analysis/TargetLibraryInfo.h"
+#include "llvm/ADT/ScopeExit.h"
 #include "llvm/ExecutionEngine/Orc/ExecutionUtils.h"
 #include "llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h"
 #include "llvm/ExecutionEngine/Orc/LLJIT.h"
@@ -230,6 +231,12 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
 Expected<std::unique_ptr<CompiledModule>>
 JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
                    const std::vector<std::string> &Names, MathMode Mode) {
+  // The module must die before its context on every path; parameters are
+  // destroyed in an unspecified order.
+  auto Release = llvm::make_scope_exit([&] {
+    M.reset();
+    Ctx.reset();
+  });
   for (const std::string &N : Names)
     if (!M->getFunction(N))
       return createStringError(inconvertibleErrorCode(),

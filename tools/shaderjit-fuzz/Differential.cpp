@@ -22,6 +22,8 @@
 namespace shaderjit {
 namespace fuzz {
 
+const char *volatile CurrentPhase = nullptr;
+
 size_t Fixture::pixelCount() const {
   size_t N = 0;
   for (const PixelSpan &S : Spans)
@@ -130,7 +132,9 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
   SpecializeOptions Opts;
   Opts.Kernel.DoubleOutput = true;
   auto T0 = std::chrono::steady_clock::now();
+  CurrentPhase = "specialize";
   auto Spec = specialize(S, C.Set, Opts);
+  CurrentPhase = nullptr;
   auto T1 = std::chrono::steady_clock::now();
   Res.SpecializeSeconds = std::chrono::duration<double>(T1 - T0).count();
   if (!Spec) {
@@ -154,6 +158,7 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
                     std::to_string(Obj + 1) + " (" + Geo.Name +
                     ") failed:\n" + St.message();
     };
+    CurrentPhase = "loader";
     auto Cache = Sp.tryAllocateCache(Span.size());
     if (!Cache) {
       RunError("allocating the cache", Status(Cache.diagnostics()));
@@ -167,10 +172,12 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
     for (size_t Rd = 0; Rd < C.V1.size(); ++Rd) {
       std::vector<double> U = makeUniforms(Geo, C.V1[Rd]);
       ColourPlanes Got, Want;
+      CurrentPhase = "reader";
       if (Status St = Sp.runReader(Span, U, *Cache, Got); !St) {
         RunError("the reader", St);
         break;
       }
+      CurrentPhase = "original";
       if (Status St = Orig.run(Span, U, Want); !St) {
         RunError("the original", St);
         break;
@@ -210,6 +217,7 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
     if (Res.V != Verdict::Pass)
       break;
   }
+  CurrentPhase = nullptr;
   Res.RunSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - T1)
           .count();

@@ -28,6 +28,10 @@ namespace fuzz {
 
 class Random;
 
+/// The step runCase is in ("specialize", "loader", "reader", "original",
+/// or null between cases), for a fatal-signal handler to name.
+extern const char *volatile CurrentPhase;
+
 /// The pixels every shader is run on: the default scene's G-buffer at a
 /// small size, gathered per object.
 struct Fixture {

@@ -326,8 +326,11 @@ private:
       return "(" + genDouble(Sub) + " / " +
              fmtDouble(positiveDouble() * (R.chance(50) ? 1 : -1)) + ")";
     case 8: {
-      const char *F[] = {"sin", "cos", "floor", "fabs", "atan"};
-      return std::string(F[R.below(5)]) + "(" + genDouble(Sub) + ")";
+      const char *F[] = {"sin", "cos", "floor", "fabs", "atan", "tan", "ceil"};
+      if (R.chance(15))
+        return std::string(R.chance(50) ? "asin" : "acos") + "(clamp(" +
+               genDouble(Sub) + ", -1.0, 1.0))";
+      return std::string(F[R.below(7)]) + "(" + genDouble(Sub) + ")";
     }
     case 9:
       return "sqrt(fabs(" + genDouble(Sub) + "))";

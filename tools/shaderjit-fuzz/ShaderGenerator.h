@@ -65,10 +65,9 @@ struct GeneratorOptions {
   unsigned MaxLoopDepth = 3;
   /// Nesting of expressions.
   unsigned MaxExprDepth = 3;
-  /// Generate atan2 calls. Off: the front end rejects every shader that
-  /// calls atan2 ("internal error: the canonical shader still calls
-  /// 'atan2'"; unittests/Fuzz/regressions/001-atan2-rejected.c).
-  bool UseAtan2 = false;
+  /// Generate atan2 calls (the front end rejected them until 4a5576d:
+  /// unittests/Fuzz/regressions/001-atan2-rejected.c).
+  bool UseAtan2 = true;
   /// Swarm testing: per shader, random weights of the statement kinds, some
   /// expression families left out, random nesting limits, and now and then a
   /// shader twice the usual size.

@@ -8,9 +8,15 @@
 /// shader's colours with V1 bit for bit on every pixel of the default
 /// scene's G-buffer (DESIGN.md section 5). A failing case is reduced and
 /// written to DIR/failure-SEED.c with the case in a comment header, which
-/// `shaderjit-fuzz --replay FILE` runs again. Exit status: 0 when everything
-/// passed, 1 on any failure (a front-end rejection of a generated shader is
-/// a generator bug and counts as one), 2 for a bad command line.
+/// `shaderjit-fuzz --replay FILE` runs again.
+///
+/// The shaders run in a worker process (this program with --worker): when
+/// one crashes the process, the supervisor records the crash, reduces it by
+/// replaying candidates in fresh processes, and starts a new worker at the
+/// next seed. --no-isolate runs everything in this process (for a
+/// debugger). Exit status: 0 when everything passed, 1 on any failure (a
+/// front-end rejection of a generated shader is a generator bug and counts
+/// as one), 2 for a bad command line.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -28,11 +34,14 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
 using namespace shaderjit;
@@ -42,28 +51,82 @@ namespace {
 
 //===--- Crash reporting ----------------------------------------------------===//
 
-/// What is being tested, for the fatal-signal handler.
+/// What is being tested, for the fatal-signal handler: the seed, and a crash
+/// report prepared before each case (written as is when the case crashes).
 volatile uint64_t CurrentSeed = 0;
 volatile bool Testing = false;
+std::string CrashPath, CrashHead, CrashTail;
+std::string ReplayName; ///< the file being replayed, if any
+
+void writeAll(int Fd, const char *S, size_t N) {
+  while (N) {
+    ssize_t W = ::write(Fd, S, N);
+    if (W <= 0)
+      return;
+    S += W;
+    N -= size_t(W);
+  }
+}
+void writeStr(int Fd, const char *S) { writeAll(Fd, S, std::strlen(S)); }
+
+void writeNumber(int Fd, uint64_t V) {
+  char Digits[24];
+  int N = 0;
+  do {
+    Digits[N++] = char('0' + V % 10);
+    V /= 10;
+  } while (V && N < 23);
+  char Buf[24];
+  for (int K = 0; K < N; ++K)
+    Buf[K] = Digits[N - 1 - K];
+  writeAll(Fd, Buf, size_t(N));
+}
+
+const char *signalName(int Sig) {
+  switch (Sig) {
+  case SIGSEGV:
+    return "SIGSEGV";
+  case SIGABRT:
+    return "SIGABRT";
+  case SIGBUS:
+    return "SIGBUS";
+  case SIGILL:
+    return "SIGILL";
+  case SIGFPE:
+    return "SIGFPE";
+  default:
+    return "a fatal signal";
+  }
+}
 
 void onFatalSignal(int Sig) {
+  const char *Phase = CurrentPhase;
   if (Testing) {
-    char Buf[128];
-    char Digits[24];
-    int N = 0;
-    uint64_t S = CurrentSeed;
-    do {
-      Digits[N++] = char('0' + S % 10);
-      S /= 10;
-    } while (S && N < 23);
-    const char *Msg = "\nshaderjit-fuzz: fatal signal while testing seed ";
-    size_t L = std::strlen(Msg);
-    std::memcpy(Buf, Msg, L);
-    while (N)
-      Buf[L++] = Digits[--N];
-    Buf[L++] = '\n';
-    ssize_t Ignored = ::write(2, Buf, L);
-    (void)Ignored;
+    writeStr(2, "\nshaderjit-fuzz: ");
+    writeStr(2, signalName(Sig));
+    if (ReplayName.empty()) {
+      writeStr(2, " while testing seed ");
+      writeNumber(2, CurrentSeed);
+    } else {
+      writeStr(2, " while replaying ");
+      writeStr(2, ReplayName.c_str());
+    }
+    writeStr(2, Phase ? ", in " : "");
+    writeStr(2, Phase ? Phase : "");
+    writeStr(2, "\n");
+    if (!CrashPath.empty()) {
+      int Fd = ::open(CrashPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (Fd >= 0) {
+        writeAll(Fd, CrashHead.data(), CrashHead.size());
+        writeStr(Fd, " * @fuzz crash ");
+        writeStr(Fd, signalName(Sig));
+        writeStr(Fd, " ");
+        writeStr(Fd, Phase ? Phase : "setup");
+        writeStr(Fd, "\n");
+        writeAll(Fd, CrashTail.data(), CrashTail.size());
+        ::close(Fd);
+      }
+    }
   }
   std::signal(Sig, SIG_DFL);
   std::raise(Sig);
@@ -80,31 +143,135 @@ struct Options {
   unsigned Readers = 2;
   bool Reduce = true;
   double ReduceSeconds = 300;
+  unsigned MaxReductions = 3;
   unsigned MaxFailures = 0;
   bool Dump = false;
   bool Verbose = false;
+  bool Isolate = true;
   unsigned Progress = 0;
   std::vector<std::string> Replay;
+  std::string WorkerState; ///< set in a worker process
 };
 
+/// Counters of a run; a worker keeps them in its state file so that they
+/// survive a crash.
 struct Stats {
-  uint64_t Shaders = 0, Passed = 0, Failed = 0, Rejected = 0;
+  uint64_t Next = 0;  ///< the seed being tested, or the next one
+  bool Done = false;
+  uint64_t Shaders = 0, Passed = 0, Failed = 0, Rejected = 0, Crashes = 0;
   uint64_t Sets = 0, Unspecialized = 0, Comparisons = 0;
   uint64_t ShadersWithFallback = 0;
   uint64_t SetsWithCache = 0, CacheBytes = 0, MaxCacheBytes = 0;
-  std::map<Verdict, uint64_t> Failures;
+  double FrontendSeconds = 0, OriginalSeconds = 0, SpecializeSeconds = 0,
+         RunSeconds = 0, Seconds = 0;
+  double SlowestSeconds = 0;
+  uint64_t SlowestSeed = 0;
+  std::map<std::string, uint64_t> Failures; ///< by verdict
   struct Fallback {
     uint64_t Count = 0;
     uint64_t FirstSeed = 0;
     std::string FirstSet;
   };
   std::map<std::string, Fallback> Reasons;
-  double FrontendSeconds = 0, OriginalSeconds = 0, SpecializeSeconds = 0,
-         RunSeconds = 0;
-  double SlowestSeconds = 0;
-  uint64_t SlowestSeed = 0;
   std::vector<std::string> FailureLines;
+  /// Reductions done, by kind of failure ("mismatch", "crash SIGSEGV
+  /// reader", ...).
+  std::map<std::string, uint64_t> Reductions;
+
+  std::string serialize() const;
+  bool parse(const std::string &Text);
 };
+
+std::string oneLine(std::string S) {
+  for (char &C : S)
+    if (C == '\n' || C == '\t')
+      C = ' ';
+  return S;
+}
+
+std::string Stats::serialize() const {
+  std::ostringstream OS;
+  OS.precision(17);
+  OS << "next " << Next << "\ndone " << Done << "\nshaders " << Shaders
+     << "\npassed " << Passed << "\nfailed " << Failed << "\nrejected "
+     << Rejected << "\ncrashes " << Crashes << "\nsets " << Sets
+     << "\nunspecialized " << Unspecialized << "\ncomparisons "
+     << Comparisons << "\nfallback-shaders " << ShadersWithFallback
+     << "\ncache-sets " << SetsWithCache << "\ncache-bytes " << CacheBytes
+     << "\ncache-max " << MaxCacheBytes << "\nt-frontend " << FrontendSeconds
+     << "\nt-original " << OriginalSeconds << "\nt-specialize "
+     << SpecializeSeconds << "\nt-run " << RunSeconds << "\nt-all "
+     << Seconds << "\nslowest " << SlowestSeconds << " " << SlowestSeed
+     << "\n";
+  for (const auto &[V, N] : Failures)
+    OS << "verdict " << V << " " << N << "\n";
+  for (const auto &[R, F] : Reasons)
+    OS << "reason " << F.Count << " " << F.FirstSeed << "\t" << oneLine(F.FirstSet)
+       << "\t" << oneLine(R) << "\n";
+  for (const std::string &L : FailureLines)
+    OS << "failure " << oneLine(L) << "\n";
+  for (const auto &[K, N] : Reductions)
+    OS << "reduced " << N << " " << oneLine(K) << "\n";
+  return OS.str();
+}
+
+bool Stats::parse(const std::string &Text) {
+  *this = Stats();
+  std::istringstream In(Text);
+  std::string Line;
+  bool Any = false;
+  while (std::getline(In, Line)) {
+    std::istringstream L(Line);
+    std::string K;
+    L >> K;
+    Any = true;
+    if (K == "next") L >> Next;
+    else if (K == "done") L >> Done;
+    else if (K == "shaders") L >> Shaders;
+    else if (K == "passed") L >> Passed;
+    else if (K == "failed") L >> Failed;
+    else if (K == "rejected") L >> Rejected;
+    else if (K == "crashes") L >> Crashes;
+    else if (K == "sets") L >> Sets;
+    else if (K == "unspecialized") L >> Unspecialized;
+    else if (K == "comparisons") L >> Comparisons;
+    else if (K == "fallback-shaders") L >> ShadersWithFallback;
+    else if (K == "cache-sets") L >> SetsWithCache;
+    else if (K == "cache-bytes") L >> CacheBytes;
+    else if (K == "cache-max") L >> MaxCacheBytes;
+    else if (K == "t-frontend") L >> FrontendSeconds;
+    else if (K == "t-original") L >> OriginalSeconds;
+    else if (K == "t-specialize") L >> SpecializeSeconds;
+    else if (K == "t-run") L >> RunSeconds;
+    else if (K == "t-all") L >> Seconds;
+    else if (K == "slowest") L >> SlowestSeconds >> SlowestSeed;
+    else if (K == "verdict") {
+      std::string V;
+      uint64_t N = 0;
+      L >> V >> N;
+      Failures[V] = N;
+    } else if (K == "reason") {
+      Fallback F;
+      L >> F.Count >> F.FirstSeed;
+      std::string Rest;
+      std::getline(L, Rest);
+      size_t T1 = Rest.find('\t'), T2 = Rest.find('\t', T1 + 1);
+      if (T1 == std::string::npos || T2 == std::string::npos)
+        continue;
+      F.FirstSet = Rest.substr(T1 + 1, T2 - T1 - 1);
+      Reasons[Rest.substr(T2 + 1)] = F;
+    } else if (K == "failure") {
+      FailureLines.push_back(Line.size() > 8 ? Line.substr(8) : "");
+    } else if (K == "reduced") {
+      uint64_t N = 0;
+      L >> N;
+      std::string Rest;
+      std::getline(L, Rest);
+      Reductions[Rest.empty() ? Rest : Rest.substr(1)] = N;
+    }
+  }
+  return Any;
+}
 
 std::string joinSet(const std::vector<std::string> &Set) {
   std::string S;
@@ -133,9 +300,15 @@ bool writeFile(const std::string &Path, const std::string &Text) {
   std::error_code EC;
   std::filesystem::create_directories(
       std::filesystem::path(Path).parent_path(), EC);
-  std::ofstream Out(Path, std::ios::binary);
-  Out << Text;
-  return bool(Out);
+  std::string Tmp = Path + ".tmp";
+  {
+    std::ofstream Out(Tmp, std::ios::binary);
+    Out << Text;
+    if (!Out)
+      return false;
+  }
+  std::filesystem::rename(Tmp, Path, EC);
+  return !EC;
 }
 
 /// The parameter sets tried on a shader: each parameter alone, then Extra
@@ -166,17 +339,107 @@ std::vector<std::vector<std::string>> parameterSets(const Shader &S,
   return Sets;
 }
 
+/// The comment header of a saved case: the values in words, Detail, and the
+/// @fuzz lines. Title is the first line's text.
+std::string caseHeader(const std::string &Title, const Shader &S,
+                       const TestCase &C, const std::string &Detail,
+                       const std::string &ReplayPath, int Width, int Height,
+                       bool Close = true) {
+  std::ostringstream H;
+  H << "/* " << Title << "\n";
+  H << " * Parameter set: " << joinSet(C.Set) << "\n";
+  H << " * Loader values: " << formatValues(S.params(), C.V0) << "\n";
+  for (size_t K = 0; K < C.V1.size(); ++K)
+    H << " * Reader values " << K << ": " << formatValues(S.params(), C.V1[K])
+      << "\n";
+  H << " * Parameters outside the set have the same values for the loader "
+       "and the readers.\n";
+  H << commentLines(Detail);
+  H << " * Replay: shaderjit-fuzz --replay " << ReplayPath << "\n";
+  H << formatCase(C, S.params(), Width, Height);
+  if (Close)
+    H << " */\n";
+  return H.str();
+}
+
+//===--- Subprocesses ---------------------------------------------------------===//
+
+struct ChildResult {
+  bool Signalled = false;
+  int Signal = 0;
+  int ExitCode = -1;
+  bool TimedOut = false;
+};
+
+/// Runs this program with Args; its stdout and stderr go to OutputPath
+/// (when given) or are inherited.
+ChildResult runSelf(const std::vector<std::string> &Args,
+                    const std::string &OutputPath = "",
+                    double TimeoutSeconds = 0) {
+  std::vector<std::string> Argv = {"/proc/self/exe"};
+  Argv.insert(Argv.end(), Args.begin(), Args.end());
+  std::vector<char *> CArgs;
+  for (std::string &A : Argv)
+    CArgs.push_back(A.data());
+  CArgs.push_back(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  pid_t Pid = ::fork();
+  if (Pid == 0) {
+    if (!OutputPath.empty()) {
+      int Fd = ::open(OutputPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (Fd >= 0) {
+        ::dup2(Fd, 1);
+        ::dup2(Fd, 2);
+        ::close(Fd);
+      }
+    }
+    ::execv("/proc/self/exe", CArgs.data());
+    ::_exit(127);
+  }
+  ChildResult R;
+  if (Pid < 0)
+    return R;
+  auto T0 = std::chrono::steady_clock::now();
+  int St = 0;
+  for (;;) {
+    pid_t W = ::waitpid(Pid, &St, TimeoutSeconds > 0 ? WNOHANG : 0);
+    if (W == Pid)
+      break;
+    if (W < 0)
+      return R;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+            .count() > TimeoutSeconds) {
+      ::kill(Pid, SIGKILL);
+      ::waitpid(Pid, &St, 0);
+      R.TimedOut = true;
+      return R;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFSIGNALED(St)) {
+    R.Signalled = true;
+    R.Signal = WTERMSIG(St);
+  } else if (WIFEXITED(St)) {
+    R.ExitCode = WEXITSTATUS(St);
+  }
+  return R;
+}
+
+//===--- Failures ------------------------------------------------------------===//
+
 /// Reduces a failing case and writes DIR/failure-SEED.c (and the unreduced
 /// shader as failure-SEED.orig.c); returns the path.
 std::string reportFailure(const Options &O, const GeneratedShader &G,
                           const Shader &S, const TestCase &C,
-                          const CaseResult &First, const Fixture &F) {
+                          const CaseResult &First, const Fixture &F,
+                          bool Reduce) {
   std::vector<std::string> Names;
   for (const ParamInfo &P : S.params())
     Names.push_back(P.Name);
   std::string Reduced = G.Source;
   ReduceStats RS;
-  if (O.Reduce && First.V != Verdict::OriginalError) {
+  if (Reduce && First.V != Verdict::OriginalError) {
     Verdict Want = First.V;
     auto StillFails = [&](const std::string &Src) {
       return runSource(Src, G.Name + ".c", C, F, &Names).V == Want;
@@ -191,159 +454,112 @@ std::string reportFailure(const Options &O, const GeneratedShader &G,
     Now = First;
   }
   std::string Base = O.OutDir + "/failure-" + std::to_string(G.Seed);
-  std::ostringstream H;
-  H << "/* shaderjit-fuzz failure, seed " << G.Seed << ": "
-    << verdictName(Now.V) << "\n";
-  if (O.Reduce)
-    H << " * Reduced from " << RS.LinesBefore << " to " << RS.LinesAfter
-      << " lines (" << RS.Tests << " tests, " << int(RS.Seconds) << " s);"
-      << " the original is " << std::filesystem::path(Base).filename().string()
-      << ".orig.c.\n";
-  H << " * Parameter set: " << joinSet(C.Set) << "\n";
-  H << " * Loader values: " << formatValues(S.params(), C.V0) << "\n";
-  for (size_t K = 0; K < C.V1.size(); ++K)
-    H << " * Reader values " << K << ": " << formatValues(S.params(), C.V1[K])
-      << "\n";
-  H << " * Non-set parameters are the same for loader and readers.\n";
-  H << commentLines(Now.Message);
-  H << " * Replay: shaderjit-fuzz --replay " << Base << ".c\n";
-  H << formatCase(C, S.params(), F.G.Width, F.G.Height);
-  H << " */\n";
-  writeFile(Base + ".c", H.str() + Reduced);
-  writeFile(Base + ".orig.c", "/* unreduced; the case is in failure-" +
-                                  std::to_string(G.Seed) + ".c */\n" +
-                                  G.Source);
+  std::string Detail = Now.Message;
+  if (Reduce)
+    Detail += "Reduced from " + std::to_string(RS.LinesBefore) + " to " +
+              std::to_string(RS.LinesAfter) + " lines (" +
+              std::to_string(RS.Tests) + " tests, " +
+              std::to_string(int(RS.Seconds)) +
+              " s); the unreduced shader is " +
+              std::filesystem::path(Base).filename().string() + ".orig.c.";
+  writeFile(Base + ".c",
+            caseHeader("shaderjit-fuzz failure, seed " +
+                           std::to_string(G.Seed) + ": " + verdictName(Now.V),
+                       S, C, Detail, Base + ".c", F.G.Width, F.G.Height) +
+                Reduced);
+  writeFile(Base + ".orig.c",
+            caseHeader("shaderjit-fuzz failure, seed " +
+                           std::to_string(G.Seed) + " (unreduced)",
+                       S, C, Now.Message, Base + ".orig.c", F.G.Width,
+                       F.G.Height) +
+                G.Source);
   return Base + ".c";
+}
+
+/// Reduces the crash the worker left in DIR/crash-SEED.c by replaying
+/// candidates in fresh processes, and writes DIR/failure-SEED.c. Returns a
+/// line for the summary.
+std::string reportCrash(const Options &O, uint64_t Seed, int Sig,
+                        Stats &St) {
+  std::string CrashFile = O.OutDir + "/crash-" + std::to_string(Seed) + ".c";
+  bool Ok;
+  std::string Saved = readFile(CrashFile, Ok);
+  std::string Line = "seed " + std::to_string(Seed) + ": crashed (" +
+                     signalName(Sig) + ")";
+  if (!Ok)
+    return Line + " before its first case; no case saved";
+  // The header's @fuzz lines, then the shader.
+  size_t End = Saved.find("*/\n");
+  if (End == std::string::npos)
+    return Line + ", case in " + CrashFile;
+  std::string Header = Saved.substr(0, End), Source = Saved.substr(End + 3);
+  std::string Phase;
+  size_t At = Header.find("@fuzz crash ");
+  if (At != std::string::npos) {
+    std::istringstream L(Header.substr(At + 12));
+    std::string Name;
+    L >> Name >> Phase;
+  }
+  Line += Phase.empty() ? "" : " in " + Phase;
+  std::string Kind = std::string("crash ") + signalName(Sig) + " " + Phase;
+  bool Reduce = O.Reduce && St.Reductions[Kind] < O.MaxReductions;
+  if (!Reduce)
+    return Line + " (" + Kind + " already reduced " +
+           std::to_string(St.Reductions[Kind]) + " times), case in " +
+           CrashFile;
+  ++St.Reductions[Kind];
+  std::string Cases;
+  for (const std::string &L : splitLines(Header))
+    if (L.find("@fuzz ") != std::string::npos &&
+        L.find("@fuzz crash") == std::string::npos)
+      Cases += L + "\n";
+  std::string Reduced = Source;
+  ReduceStats RS;
+  if (Reduce) {
+    std::string Tmp = O.OutDir + "/.candidate-" + std::to_string(Seed) + ".c";
+    std::string Log = O.OutDir + "/.candidate-" + std::to_string(Seed) + ".log";
+    auto StillCrashes = [&](const std::string &Src) {
+      writeFile(Tmp, "/*\n" + Cases + " */\n" + Src);
+      ChildResult R = runSelf({"--replay", Tmp, "--no-isolate"}, Log, 120);
+      if (!R.Signalled || R.Signal != Sig)
+        return false;
+      bool LOk;
+      std::string Out = readFile(Log, LOk);
+      return Phase.empty() || Out.find(", in " + Phase) != std::string::npos;
+    };
+    ReduceOptions RO;
+    RO.MaxSeconds = O.ReduceSeconds;
+    if (StillCrashes(Source))
+      Reduced = reduceSource(Source, StillCrashes, RO, &RS);
+    std::error_code EC;
+    std::filesystem::remove(Tmp, EC);
+    std::filesystem::remove(Log, EC);
+  }
+  std::string Base = O.OutDir + "/failure-" + std::to_string(Seed);
+  std::ostringstream H;
+  H << "/* shaderjit-fuzz crash, seed " << Seed << ": " << signalName(Sig)
+    << (Phase.empty() ? "" : " in " + Phase) << "\n";
+  if (Reduce)
+    H << " * Reduced from " << RS.LinesBefore << " to " << RS.LinesAfter
+      << " lines (" << RS.Tests << " runs, " << int(RS.Seconds)
+      << " s); the unreduced case is crash-" << Seed << ".c.\n";
+  H << " * Replay: shaderjit-fuzz --replay " << Base << ".c --no-isolate\n";
+  H << Cases << " */\n";
+  writeFile(Base + ".c", H.str() + Reduced);
+  return Line + ", reduced case in " + Base + ".c";
 }
 
 //===--- The fuzzing loop ----------------------------------------------------===//
 
-int runFuzz(const Options &O) {
-  auto FR = makeFixture(O.Width, O.Height);
-  if (!FR) {
-    std::cerr << FR.message();
-    return 1;
-  }
-  const Fixture &F = *FR;
-  Stats St;
-  auto T0 = std::chrono::steady_clock::now();
-  auto Elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                         T0)
-        .count();
-  };
-  KernelConfig KC;
-  KC.DoubleOutput = true;
-  for (uint64_t Index = 0; Index < O.Count; ++Index) {
-    uint64_t Seed = O.Seed + Index;
-    CurrentSeed = Seed;
-    Testing = true;
-    auto TS = std::chrono::steady_clock::now();
-    GeneratedShader G = generateShader(Seed);
-    ++St.Shaders;
-    bool Failed = false;
-    auto Fail = [&](const std::string &Line) {
-      Failed = true;
-      St.FailureLines.push_back(Line);
-      std::cout << "FAIL " << Line << std::endl;
-    };
-    auto Since = [](std::chrono::steady_clock::time_point T) {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                           T)
-          .count();
-    };
-    auto S = Shader::compileSource(G.Source, G.Name + ".c");
-    St.FrontendSeconds += Since(TS);
-    if (!S) {
-      ++St.Rejected;
-      std::string Path = O.OutDir + "/rejected-" + std::to_string(Seed) + ".c";
-      writeFile(Path, G.Source);
-      Fail("seed " + std::to_string(Seed) +
-           ": generator bug, the front end rejected the shader (" + Path +
-           "):\n" + S.message());
-    } else if ((*S)->params().size() != G.Params.size()) {
-      Fail("seed " + std::to_string(Seed) +
-           ": generator bug, the shader has " +
-           std::to_string((*S)->params().size()) + " parameters, expected " +
-           std::to_string(G.Params.size()));
-    } else {
-      auto TO = std::chrono::steady_clock::now();
-      auto Orig = compileOriginal(**S, KC);
-      St.OriginalSeconds += Since(TO);
-      if (!Orig) {
-        ++St.Failures[Verdict::OriginalError];
-        Fail("seed " + std::to_string(Seed) +
-             ": compileOriginal failed:\n" + Orig.message());
-      } else {
-        Random R(Seed * 0x9e3779b97f4a7c15ULL ^ 0x5eedf00dULL);
-        bool AnyFallback = false;
-        for (const auto &Set : parameterSets(**S, O.Sets, R)) {
-          TestCase C = makeCase(**S, Set, O.Readers, R);
-          CaseResult Res = runCase(**S, **Orig, C, F);
-          ++St.Sets;
-          St.Comparisons += Res.Comparisons;
-          St.SpecializeSeconds += Res.SpecializeSeconds;
-          if (Res.CacheBytes) {
-            ++St.SetsWithCache;
-            St.CacheBytes += Res.CacheBytes;
-            St.MaxCacheBytes = std::max<uint64_t>(St.MaxCacheBytes,
-                                                  Res.CacheBytes);
-          }
-          St.RunSeconds += Res.RunSeconds;
-          if (Res.Unspecialized) {
-            ++St.Unspecialized;
-            AnyFallback = true;
-            auto &FB = St.Reasons[Res.Reason];
-            if (FB.Count++ == 0) {
-              FB.FirstSeed = Seed;
-              FB.FirstSet = joinSet(Set);
-            }
-          }
-          if (O.Verbose)
-            std::cout << "seed " << Seed << " {" << joinSet(Set)
-                      << "}: " << verdictName(Res.V)
-                      << (Res.Unspecialized ? " (unspecialized)" : "")
-                      << std::endl;
-          if (Res.V == Verdict::Pass)
-            continue;
-          ++St.Failures[Res.V];
-          std::cout << "seed " << Seed << " {" << joinSet(Set)
-                    << "}: " << verdictName(Res.V) << "\n"
-                    << Res.Message << "reducing..." << std::endl;
-          std::string Path = reportFailure(O, G, **S, C, Res, F);
-          Fail("seed " + std::to_string(Seed) + " {" + joinSet(Set) +
-               "}: " + verdictName(Res.V) + ", reduced case in " + Path);
-          break;
-        }
-        St.ShadersWithFallback += AnyFallback;
-      }
-    }
-    Testing = false;
-    (Failed ? St.Failed : St.Passed) += 1;
-    double Secs = std::chrono::duration<double>(
-                      std::chrono::steady_clock::now() - TS)
-                      .count();
-    if (Secs > St.SlowestSeconds) {
-      St.SlowestSeconds = Secs;
-      St.SlowestSeed = Seed;
-    }
-    if (O.Progress && (Index + 1) % O.Progress == 0)
-      std::cerr << "[" << Index + 1 << "/" << O.Count << "] " << St.Passed
-                << " passed, " << St.Failed << " failed, " << St.Sets
-                << " sets, " << St.Comparisons << " pixels, "
-                << int(Elapsed()) << " s" << std::endl;
-    if (O.MaxFailures && St.Failed >= O.MaxFailures) {
-      std::cout << "stopping after " << St.Failed << " failures" << std::endl;
-      break;
-    }
-  }
-
+void printSummary(const Options &O, const Stats &St, const Fixture *F) {
   std::cout << "shaderjit-fuzz: seeds " << O.Seed << ".."
-            << O.Seed + St.Shaders - 1 << ", " << F.G.Width << "x"
-            << F.G.Height << " G-buffer (" << F.pixelCount()
-            << " object pixels), " << Elapsed() << " s\n";
+            << O.Seed + St.Shaders - (St.Shaders ? 1 : 0) << ", " << O.Width
+            << "x" << O.Height << " G-buffer";
+  if (F)
+    std::cout << " (" << F->pixelCount() << " object pixels)";
+  std::cout << ", " << St.Seconds << " s\n";
   std::cout << "  shaders: " << St.Shaders << " (" << St.Rejected
-            << " rejected by the front end)\n";
+            << " rejected by the front end, " << St.Crashes << " crashed)\n";
   std::cout << "  parameter sets: " << St.Sets << " (" << St.Unspecialized
             << " unspecialized, in " << St.ShadersWithFallback
             << " shaders)\n";
@@ -354,7 +570,7 @@ int runFuzz(const Options &O) {
   std::cout << "  pixel comparisons: " << St.Comparisons
             << " (three doubles each)\n";
   for (const auto &[V, N] : St.Failures)
-    std::cout << "  " << verdictName(V) << ": " << N << "\n";
+    std::cout << "  " << V << ": " << N << "\n";
   std::cout << "  seconds: front end " << St.FrontendSeconds << ", original "
             << St.OriginalSeconds << ", specialize " << St.SpecializeSeconds
             << ", kernels " << St.RunSeconds << "\n";
@@ -372,8 +588,214 @@ int runFuzz(const Options &O) {
                 << FB.FirstSeed << " {" << FB.FirstSet << "})\n";
   }
   for (const std::string &L : St.FailureLines)
-    std::cout << "failed: " << L.substr(0, L.find('\n')) << "\n";
+    std::cout << "failed: " << L << "\n";
   std::cout << St.Passed << " passed, " << St.Failed << " failed" << std::endl;
+}
+
+/// Tests seeds [O.Seed, O.Seed + O.Count) in this process, continuing the
+/// counters in St from St.Next on. With a state file, St is written there
+/// after every shader.
+int runShaders(const Options &O, Stats &St, const Fixture &F) {
+  auto T0 = std::chrono::steady_clock::now();
+  double SecondsBefore = St.Seconds;
+  auto Since = [](std::chrono::steady_clock::time_point T) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - T)
+        .count();
+  };
+  KernelConfig KC;
+  KC.DoubleOutput = true;
+  uint64_t End = O.Seed + O.Count;
+  std::error_code EC;
+  std::filesystem::create_directories(O.OutDir, EC);
+  if (St.Next < O.Seed)
+    St.Next = O.Seed;
+  for (uint64_t Seed = St.Next; Seed < End; ++Seed) {
+    CurrentSeed = Seed;
+    Testing = true;
+    CrashPath = O.OutDir + "/crash-" + std::to_string(Seed) + ".c";
+    CrashHead.clear();
+    CrashTail.clear();
+    auto TS = std::chrono::steady_clock::now();
+    GeneratedShader G = generateShader(Seed);
+    ++St.Shaders;
+    bool Failed = false;
+    auto Fail = [&](const std::string &Line) {
+      Failed = true;
+      St.FailureLines.push_back(oneLine(Line));
+      std::cout << "FAIL " << Line << std::endl;
+    };
+    CurrentPhase = "front end";
+    auto S = Shader::compileSource(G.Source, G.Name + ".c");
+    CurrentPhase = nullptr;
+    St.FrontendSeconds += Since(TS);
+    if (!S) {
+      ++St.Rejected;
+      std::string Path = O.OutDir + "/rejected-" + std::to_string(Seed) + ".c";
+      writeFile(Path, G.Source);
+      Fail("seed " + std::to_string(Seed) +
+           ": generator bug, the front end rejected the shader (" + Path +
+           "): " + S.message());
+    } else if ((*S)->params().size() != G.Params.size()) {
+      Fail("seed " + std::to_string(Seed) +
+           ": generator bug, the shader has " +
+           std::to_string((*S)->params().size()) + " parameters, expected " +
+           std::to_string(G.Params.size()));
+    } else {
+      auto TO = std::chrono::steady_clock::now();
+      CurrentPhase = "compileOriginal";
+      auto Orig = compileOriginal(**S, KC);
+      CurrentPhase = nullptr;
+      St.OriginalSeconds += Since(TO);
+      if (!Orig) {
+        ++St.Failures[verdictName(Verdict::OriginalError)];
+        Fail("seed " + std::to_string(Seed) +
+             ": compileOriginal failed: " + Orig.message());
+      } else {
+        Random R(Seed * 0x9e3779b97f4a7c15ULL ^ 0x5eedf00dULL);
+        bool AnyFallback = false;
+        for (const auto &Set : parameterSets(**S, O.Sets, R)) {
+          TestCase C = makeCase(**S, Set, O.Readers, R);
+          // What the signal handler writes if this case crashes.
+          std::string Head = caseHeader(
+              "shaderjit-fuzz crash, seed " + std::to_string(Seed), **S, C,
+              "", CrashPath, F.G.Width, F.G.Height, /*Close=*/false);
+          CrashHead = std::move(Head);
+          CrashTail = " */\n" + G.Source;
+          CaseResult Res = runCase(**S, **Orig, C, F);
+          ++St.Sets;
+          St.Comparisons += Res.Comparisons;
+          St.SpecializeSeconds += Res.SpecializeSeconds;
+          St.RunSeconds += Res.RunSeconds;
+          if (Res.CacheBytes) {
+            ++St.SetsWithCache;
+            St.CacheBytes += Res.CacheBytes;
+            St.MaxCacheBytes = std::max<uint64_t>(St.MaxCacheBytes,
+                                                  Res.CacheBytes);
+          }
+          if (Res.Unspecialized) {
+            ++St.Unspecialized;
+            AnyFallback = true;
+            auto &FB = St.Reasons[oneLine(Res.Reason)];
+            if (FB.Count++ == 0) {
+              FB.FirstSeed = Seed;
+              FB.FirstSet = joinSet(Set);
+            }
+          }
+          if (O.Verbose)
+            std::cout << "seed " << Seed << " {" << joinSet(Set)
+                      << "}: " << verdictName(Res.V)
+                      << (Res.Unspecialized ? " (unspecialized)" : "")
+                      << std::endl;
+          if (Res.V == Verdict::Pass)
+            continue;
+          ++St.Failures[verdictName(Res.V)];
+          std::cout << "seed " << Seed << " {" << joinSet(Set)
+                    << "}: " << verdictName(Res.V) << "\n"
+                    << Res.Message << std::flush;
+          std::string Kind = verdictName(Res.V);
+          bool Reduce =
+              O.Reduce && St.Reductions[Kind] < O.MaxReductions;
+          if (Reduce) {
+            ++St.Reductions[Kind];
+            std::cout << "reducing..." << std::endl;
+          }
+          CrashHead.clear(); // a crash while reducing is not this case's
+          std::string Path = reportFailure(O, G, **S, C, Res, F, Reduce);
+          Fail("seed " + std::to_string(Seed) + " {" + joinSet(Set) +
+               "}: " + verdictName(Res.V) + ", case in " + Path);
+          break;
+        }
+        St.ShadersWithFallback += AnyFallback;
+      }
+    }
+    Testing = false;
+    CrashHead.clear();
+    (Failed ? St.Failed : St.Passed) += 1;
+    double Secs = Since(TS);
+    if (Secs > St.SlowestSeconds) {
+      St.SlowestSeconds = Secs;
+      St.SlowestSeed = Seed;
+    }
+    St.Next = Seed + 1;
+    St.Seconds = SecondsBefore + Since(T0);
+    if (!O.WorkerState.empty())
+      writeFile(O.WorkerState, St.serialize());
+    if (O.Progress && (Seed + 1 - O.Seed) % O.Progress == 0)
+      std::cerr << "[" << Seed + 1 - O.Seed << "/" << O.Count << "] "
+                << St.Passed << " passed, " << St.Failed << " failed, "
+                << St.Sets << " sets, " << St.Comparisons << " pixels, "
+                << int(St.Seconds) << " s" << std::endl;
+    if (O.MaxFailures && St.Failed >= O.MaxFailures) {
+      std::cout << "stopping after " << St.Failed << " failures" << std::endl;
+      break;
+    }
+  }
+  St.Done = true;
+  if (!O.WorkerState.empty())
+    writeFile(O.WorkerState, St.serialize());
+  return St.Failed ? 1 : 0;
+}
+
+/// The worker: continues the state file's run.
+int runWorker(const Options &O) {
+  auto FR = makeFixture(O.Width, O.Height);
+  if (!FR) {
+    std::cerr << FR.message();
+    return 3;
+  }
+  Stats St;
+  bool Ok;
+  std::string Text = readFile(O.WorkerState, Ok);
+  if (Ok)
+    St.parse(Text);
+  St.Done = false;
+  runShaders(O, St, *FR);
+  return 0;
+}
+
+/// Runs workers until the seeds are done, recording the crashes between.
+int runSupervised(const Options &O, const std::vector<std::string> &Args) {
+  std::error_code EC;
+  std::filesystem::create_directories(O.OutDir, EC);
+  std::string State = O.OutDir + "/.state-" + std::to_string(::getpid());
+  std::filesystem::remove(State, EC);
+  Stats St;
+  St.Next = O.Seed;
+  writeFile(State, St.serialize());
+  for (;;) {
+    std::vector<std::string> WArgs = Args;
+    WArgs.push_back("--worker");
+    WArgs.push_back(State);
+    ChildResult R = runSelf(WArgs);
+    bool Ok;
+    std::string Text = readFile(State, Ok);
+    if (!Ok || !St.parse(Text)) {
+      std::cerr << "shaderjit-fuzz: the worker left no state\n";
+      return 1;
+    }
+    if (St.Done)
+      break;
+    if (!R.Signalled) {
+      std::cerr << "shaderjit-fuzz: the worker exited with status "
+                << R.ExitCode << " at seed " << St.Next << "\n";
+      return 1;
+    }
+    uint64_t Seed = St.Next;
+    std::string Line = reportCrash(O, Seed, R.Signal, St);
+    std::cout << "FAIL " << Line << std::endl;
+    ++St.Shaders;
+    ++St.Failed;
+    ++St.Crashes;
+    ++St.Failures["crash"];
+    St.FailureLines.push_back(Line);
+    St.Next = Seed + 1;
+    writeFile(State, St.serialize());
+    if (St.Next >= O.Seed + O.Count ||
+        (O.MaxFailures && St.Failed >= O.MaxFailures))
+      break;
+  }
+  std::filesystem::remove(State, EC);
+  printSummary(O, St, nullptr);
   return St.Failed ? 1 : 0;
 }
 
@@ -419,8 +841,12 @@ int replay(const Options &O) {
       }
       It = Fixtures.emplace(std::make_pair(W, H), FR.take()).first;
     }
+    Testing = true;
+    CrashPath.clear();
+    ReplayName = Path;
     CaseResult R = runSource(Src, std::filesystem::path(Path).filename(), C,
                              It->second);
+    Testing = false;
     if (R.V == Verdict::Pass) {
       std::cout << "PASS " << Path << " {" << joinSet(C.Set) << "}"
                 << (R.Unspecialized ? " (unspecialized: " + R.Reason + ")"
@@ -450,7 +876,8 @@ int main(int Argc, char **Argv) {
                  "Seed of the first shader (shader k has seed SEED + k)")
       ->capture_default_str();
   App.add_option("--out", O.OutDir,
-                 "Folder for reduced failures (failure-SEED.c)")
+                 "Folder for failures (failure-SEED.c, crash-SEED.c, "
+                 "rejected-SEED.c)")
       ->capture_default_str();
   App.add_option("--width", O.Width, "G-buffer width")
       ->check(CLI::Range(1, MaxImageSide))
@@ -470,17 +897,26 @@ int main(int Argc, char **Argv) {
   App.add_option("--reduce-seconds", O.ReduceSeconds,
                  "Time limit of one reduction")
       ->capture_default_str();
+  App.add_option("--max-reductions", O.MaxReductions,
+                 "Reduce at most this many failures of each kind (mismatch, "
+                 "crash with its signal and step, ...); save the rest "
+                 "unreduced")
+      ->capture_default_str();
   App.add_option("--max-failures", O.MaxFailures,
                  "Stop after this many failing shaders (0: never)")
       ->capture_default_str();
   App.add_option("--progress", O.Progress,
                  "Print a progress line every this many shaders (0: never)");
+  App.add_flag("!--no-isolate", O.Isolate,
+               "Test in this process (a crash ends the run; for debuggers)");
   App.add_flag("--dump", O.Dump,
                "Print the generated shaders instead of testing them");
   App.add_flag("-v,--verbose", O.Verbose, "One line per parameter set");
   App.add_option("--replay", O.Replay,
                  "Run saved cases again (files, or folders of .c files) "
                  "instead of fuzzing");
+  App.add_option("--worker", O.WorkerState, "(internal) run as a worker")
+      ->group("");
   try {
     App.parse(Argc, Argv);
   } catch (const CLI::ParseError &E) {
@@ -497,5 +933,20 @@ int main(int Argc, char **Argv) {
     std::signal(Sig, onFatalSignal);
   if (!O.Replay.empty())
     return replay(O);
-  return runFuzz(O);
+  if (!O.WorkerState.empty())
+    return runWorker(O);
+  if (O.Isolate) {
+    std::vector<std::string> Args(Argv + 1, Argv + Argc);
+    return runSupervised(O, Args);
+  }
+  auto FR = makeFixture(O.Width, O.Height);
+  if (!FR) {
+    std::cerr << FR.message();
+    return 1;
+  }
+  Stats St;
+  St.Next = O.Seed;
+  int RC = runShaders(O, St, *FR);
+  printSummary(O, St, &*FR);
+  return RC;
 }

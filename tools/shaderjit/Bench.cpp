@@ -323,7 +323,8 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   J["floor_ms"] = FloorMs;
   J["reader_over_floor"] = FloorMs > 0 ? SR.Median / FloorMs : 0.0;
   J["unspecialized"] = Info.Unspecialized;
-  if (Info.Unspecialized)
+  J["reader_is_original"] = Info.ReaderIsOriginal;
+  if (Info.Unspecialized || Info.ReaderIsOriginal)
     J["reason"] = Info.Reason;
   J["moved_value"] = Moved[ParamIndex];
   if (Mode == 0)
@@ -408,6 +409,13 @@ std::pair<double, double> ratioRange(const Json &Rows, const char *Mode) {
   return {Lo, Hi};
 }
 
+/// Is the reader the original shader's code (splitting failed, or it saved
+/// too little)?
+bool readerIsOriginal(const Json &ModeRow) {
+  return ModeRow["unspecialized"].get<bool>() ||
+         ModeRow["reader_is_original"].get<bool>();
+}
+
 /// Evaluates the targets against the measured results.
 Json evaluateTargets(const Json &Results) {
   Json T = Json::array();
@@ -433,7 +441,7 @@ Json evaluateTargets(const Json &Results) {
   }
   // No ratio below 1.
   for (int Mode = 0; Mode < 2; ++Mode) {
-    unsigned Below = 0;
+    unsigned Below = 0, BelowUnspecialized = 0;
     double Lowest = std::numeric_limits<double>::infinity();
     std::string Where;
     for (const Json &Res : Resolutions)
@@ -448,12 +456,16 @@ Json evaluateTargets(const Json &Results) {
                     std::to_string(Res["height"].get<int>());
           }
           Below += V < 1.0;
+          // A reader that is the original's code differs from it by noise.
+          BelowUnspecialized += V < 1.0 && readerIsOriginal(R[ModeNames[Mode]]);
         }
     T.push_back(target(std::string("ratios below 1.0 (") + ModeNames[Mode] +
                            " mode, every resolution)",
                        "none", Below,
                        std::to_string(Below) + " (lowest " + ratio(Lowest) +
-                           "x: " + Where + ")",
+                           "x: " + Where + "; " +
+                           std::to_string(BelowUnspecialized) +
+                           " of them with the original as the reader)",
                        Below == 0));
   }
   // Reader / floor and loader / original at the largest resolution, per
@@ -543,7 +555,7 @@ std::string markdown(const Json &Results) {
         if (IsTexture)
           O << " " << ratio(R["paper_ratio"].get<double>()) << " |";
         O << " " << E["bytes_per_pixel"].get<unsigned>()
-          << (E["unspecialized"].get<bool>() ? " (unspecialized)" : "") << " | "
+          << (readerIsOriginal(E) ? " (reader = original)" : "") << " | "
           << ratio(E["reader_over_floor"].get<double>()) << " | "
           << ratio(E["loader_over_original"].get<double>()) << " | "
           << (E["verified"].get<bool>() ? "yes" : "**NO**") << " | "
@@ -551,6 +563,15 @@ std::string markdown(const Json &Results) {
           << ratio(F["ratio"].get<double>()) << " | "
           << fmt("%.3g", F["max_abs_error"].get<double>()) << " |\n";
       }
+      std::string Unspecialized;
+      for (const Json &R : Sh["rows"])
+        if (readerIsOriginal(R["exact"]))
+          Unspecialized += std::string(Unspecialized.empty() ? "" : "; ") +
+                           R["param"].get<std::string>() + ": " +
+                           R["exact"].value("reason", std::string());
+      if (!Unspecialized.empty())
+        O << "\nThe reader is the original shader for "
+          << Unspecialized << ".\n";
       auto [Lo, Hi] = ratioRange(Sh["rows"], "exact");
       auto [PLo, PHi] = PaperRange.at(Name);
       O << "\nOurs (exact): ratios " << ratio(Lo) << " to " << ratio(Hi);

@@ -92,24 +92,27 @@ uint8_t referenceSRGB(float V) {
   return uint8_t(std::lround(E * 255));
 }
 
-/// referenceSRGB without the pow: the floats in (0, 1) are cut into buckets
-/// by their upper 16 bits (128 mantissa steps of one binade each, finer than
-/// the distance between two codes anywhere on the curve), and each bucket
-/// holds its first code and the bits of the first float that rounds to the
-/// next. The thresholds are found by bisection on referenceSRGB itself, so
-/// the table agrees with it exactly wherever the curve is monotonic; a
-/// bucket where it is not (or that spans two steps) calls referenceSRGB.
+/// referenceSRGB without the pow: floats are cut into 65536 buckets by
+/// their upper 16 bits (in (0, 1), 128 mantissa steps of one binade each,
+/// finer than the distance between two codes anywhere on the curve), and
+/// each bucket holds its first code and where in the bucket the first float
+/// with the next one is. The thresholds are found by bisection on referenceSRGB
+/// itself, so the table agrees with it exactly wherever the curve is
+/// monotonic; a bucket where it is not (or that spans two steps) calls
+/// referenceSRGB. Negative floats and NaNs have code 0, and 1 up to +inf
+/// 255, as in referenceSRGB.
 class SRGBEncoder {
 public:
-  SRGBEncoder() {
-    Buckets.resize(NumBuckets);
-    for (uint32_t B = 0; B < NumBuckets; ++B) {
-      uint32_t First = std::max<uint32_t>(B << 16, 1), Last = (B << 16) | 0xFFFF;
+  SRGBEncoder() : Buckets(1 << 16) {
+    for (uint32_t B = 0; B < (1u << 16); ++B) {
+      uint32_t First = B << 16, Last = First | 0xFFFF;
       uint8_t Lo = refBits(First), Hi = refBits(Last);
       Bucket &E = Buckets[B];
       E.Base = Lo;
       if (Hi == Lo)
         continue;
+      // Only the bucket of +inf holds two runs that are not one step apart
+      // (+inf, then NaNs), and a few near 0 may; those take the slow path.
       if (Hi != Lo + 1) {
         E.Exact = true;
         continue;
@@ -124,54 +127,58 @@ public:
         }
         (C == Hi ? H : L) = M;
       }
-      E.Threshold = H;
+      E.Threshold = H & 0xFFFF;
     }
     // A sampled cross-check: any disagreement (a non-monotonic bucket)
     // sends that bucket to referenceSRGB.
-    for (uint32_t U = 1; U < 0x3F800000u; U += 7919) {
-      float V;
-      std::memcpy(&V, &U, 4);
-      if ((*this)(V) != referenceSRGB(V))
-        Buckets[U >> 16].Exact = true;
+    for (uint64_t U = 0; U < (1ull << 32); U += 7919) {
+      uint32_t Bits = uint32_t(U);
+      if (code(Bits) != refBits(Bits))
+        Buckets[Bits >> 16].Exact = true;
     }
   }
 
   uint8_t operator()(float V) const {
     uint32_t U;
     std::memcpy(&U, &V, 4);
-    if (U - 1 < 0x3F7FFFFFu) { // 0 < V < 1
-      const Bucket &E = Buckets[U >> 16];
-      if (E.Exact)
-        return referenceSRGB(V);
-      return uint8_t(E.Base + (U >= E.Threshold));
-    }
-    // V >= 1 (up to +inf) is white; zero, negatives and NaNs are black.
-    return U >= 0x3F800000u && U <= 0x7F800000u ? 255 : 0;
+    return code(U);
   }
 
-  /// Encodes the pixels Indices of Img into RGBA (4 bytes a pixel, opaque).
-  void encode(const Image &Img, const std::vector<uint32_t> &Indices,
-              std::vector<uint8_t> &RGBA) const {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, Indices.size(), 16384),
+  /// Encodes the pixels Indices of Img, in order, as RGB (3 bytes each).
+  void encodeRGB(const Image &Img, const std::vector<uint32_t> &Indices,
+                 char *Out) const {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, Indices.size(), 32768),
                       [&](const tbb::blocked_range<size_t> &R) {
-                        for (size_t K = R.begin(); K != R.end(); ++K)
-                          encodePixel(Img, Indices[K], RGBA);
+                        for (size_t K = R.begin(); K != R.end(); ++K) {
+                          const float *Px = &Img.RGB[size_t(Indices[K]) * 3];
+                          char *O = Out + K * 3;
+                          O[0] = char((*this)(Px[0]));
+                          O[1] = char((*this)(Px[1]));
+                          O[2] = char((*this)(Px[2]));
+                        }
                       });
   }
-  void encodeAll(const Image &Img, std::vector<uint8_t> &RGBA) const {
+  /// Encodes the whole image as opaque RGBA (4 bytes a pixel).
+  void encodeRGBA(const Image &Img, char *Out) const {
     size_t N = size_t(Img.Width) * Img.Height;
-    RGBA.resize(N * 4);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 16384),
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 32768),
                       [&](const tbb::blocked_range<size_t> &R) {
-                        for (size_t K = R.begin(); K != R.end(); ++K)
-                          encodePixel(Img, uint32_t(K), RGBA);
+                        for (size_t K = R.begin(); K != R.end(); ++K) {
+                          const float *Px = &Img.RGB[K * 3];
+                          uint32_t P = uint32_t((*this)(Px[0])) |
+                                       uint32_t((*this)(Px[1])) << 8 |
+                                       uint32_t((*this)(Px[2])) << 16 |
+                                       0xFF000000u;
+                          std::memcpy(Out + K * 4, &P, 4); // little-endian
+                        }
                       });
   }
 
 private:
-  static constexpr uint32_t NumBuckets = 0x3F80; // (bits of 1.0f) >> 16
   struct Bucket {
-    uint32_t Threshold = 0xFFFFFFFFu;
+    /// The low 16 bits of the first float with code Base + 1; 0x10000, which
+    /// none has, in a bucket of one code.
+    uint32_t Threshold = 0x10000;
     uint8_t Base = 0;
     bool Exact = false;
   };
@@ -182,14 +189,11 @@ private:
     std::memcpy(&V, &U, 4);
     return referenceSRGB(V);
   }
-  void encodePixel(const Image &Img, uint32_t K,
-                   std::vector<uint8_t> &RGBA) const {
-    const float *Px = &Img.RGB[size_t(K) * 3];
-    uint8_t *Out = &RGBA[size_t(K) * 4];
-    Out[0] = (*this)(Px[0]);
-    Out[1] = (*this)(Px[1]);
-    Out[2] = (*this)(Px[2]);
-    Out[3] = 255;
+  uint8_t code(uint32_t U) const {
+    const Bucket &E = Buckets[U >> 16];
+    if (__builtin_expect(E.Exact, 0))
+      return refBits(U);
+    return uint8_t(E.Base + ((U & 0xFFFF) >= E.Threshold));
   }
 };
 
@@ -409,6 +413,15 @@ struct Rect {
   int X = 0, Y = 0, W = 0, H = 0;
 };
 
+/// An object's shader as the page names it: the id the shader list uses
+/// (empty when it is not in the list) and a label.
+struct ShaderRef {
+  std::string Id, Label;
+};
+
+/// What a frame carries (see Viewer::sendFrame).
+enum class Pixels { None, Object, Whole };
+
 /// One tab's state: a shaderjit::Session and what the page needs besides.
 struct ViewerSession {
   std::mutex M; ///< held for every request on the session
@@ -417,9 +430,7 @@ struct ViewerSession {
   /// What resetValues restores (the scene's values; a newly opened
   /// shader's defaults), and each object's shader label.
   std::vector<ObjectShading> Initial;
-  std::vector<std::string> Labels;
-  /// The whole image in 8-bit sRGB (RGBA), kept current object by object.
-  std::vector<uint8_t> RGBA;
+  std::vector<ShaderRef> Labels;
   int Selected = -1;
   std::vector<uint32_t> SelPixels;
   Rect SelRect;
@@ -429,6 +440,10 @@ struct ViewerSession {
   /// The parameter set whose reader shaded the last frame (empty: the
   /// unspecialized shader did).
   std::vector<std::string> FrameParams;
+  /// The object pixels (RGB8) of the last frame sent, and its seq: what a
+  /// delta frame is relative to.
+  std::vector<uint8_t> Sent, Scratch;
+  uint64_t SentSeq = 0;
   bool SpecFailed = false;
   std::vector<std::string> SpecDiagnostics;
   uint64_t Updates = 0;
@@ -442,22 +457,36 @@ public:
         SceneName(std::move(SceneName)), Catalog(std::move(ShaderFolder)),
         DefaultW(Width), DefaultH(Height), MaxSessions(MaxSessions) {
     for (const SceneObject &O : this->Sc.Objects)
-      SceneLabels.push_back(O.Shader);
+      SceneLabels.push_back(sceneRef(O.Shader));
   }
 
   void install(httplib::Server &Svr, bool LoopbackOnly);
-  const ShaderCatalog &catalog() const { return Catalog; }
 
 private:
   Scene Sc;
   std::vector<ObjectShading> Shading;
-  std::vector<std::string> SceneLabels;
+  std::vector<ShaderRef> SceneLabels;
   std::string SceneName;
   ShaderCatalog Catalog;
   int DefaultW, DefaultH;
   size_t MaxSessions;
   SRGBEncoder Encoder;
   Engine E; ///< declared before the sessions, so it outlives them
+
+  /// The scene's reference to a shader: a shipped name, or a file that may
+  /// be in the shader folder.
+  ShaderRef sceneRef(const std::string &Ref) const {
+    if (Shader::shippedSource(Ref))
+      return {"shipped:" + Ref, Ref + " (shipped)"};
+    fs::path P(Ref);
+    if (P.is_relative() && !Sc.Folder.empty())
+      P = fs::path(Sc.Folder) / P;
+    std::error_code EC;
+    fs::path C = fs::canonical(P, EC);
+    if (!EC && !Catalog.folder().empty() && C.parent_path() == Catalog.folder())
+      return {"file:" + C.filename().string(), C.filename().string()};
+    return {"", Ref};
+  }
 
   std::mutex TableMutex;
   std::map<std::string, std::pair<uint64_t, std::shared_ptr<ViewerSession>>>
@@ -471,14 +500,16 @@ private:
 
   void rebuild(ViewerSession &V, GBuffer G, std::vector<ObjectShading> Init,
                const std::vector<std::vector<double>> &Current,
-               std::vector<std::string> Labels, int Select,
+               std::vector<ShaderRef> Labels, int Select,
                const std::vector<std::string> &Params);
   void select(ViewerSession &V, int K);
   json state(const ViewerSession &V) const;
   json describeObject(const ViewerSession &V, size_t K) const;
-  json frameHeader(const ViewerSession &V, double StartMs) const;
-  void sendFrame(const ViewerSession &V, json Header, Rect R,
-                 httplib::Response &Res) const;
+  json frameHeader(const ViewerSession &V) const;
+  void sendFrame(ViewerSession &V, json Header, Pixels What, uint64_t Have,
+                 Clock::time_point Start, httplib::Response &Res) const;
+  /// Numbers the object frames sent, across sessions.
+  mutable std::atomic<uint64_t> SeqClock{0};
   /// A parameter set is selected and its compile has not finished.
   static bool compiling(const ViewerSession &V) {
     return !V.S->selectedParams().empty() && !V.S->specializationReady();
@@ -493,7 +524,6 @@ private:
       V.FrameParams.clear();
       V.OriginalMs = F.ShadeSeconds * 1e3;
     }
-    Encoder.encode(V.S->image(), V.SelPixels, V.RGBA);
   }
   size_t selectedIndex(const ViewerSession &V) const {
     if (V.Selected < 0)
@@ -557,7 +587,7 @@ std::shared_ptr<ViewerSession> Viewer::create(int W, int H) {
 void Viewer::rebuild(ViewerSession &V, GBuffer G,
                      std::vector<ObjectShading> Init,
                      const std::vector<std::vector<double>> &Current,
-                     std::vector<std::string> Labels, int Select,
+                     std::vector<ShaderRef> Labels, int Select,
                      const std::vector<std::string> &Params) {
   auto S = std::make_unique<Session>(E, std::move(G), Init);
   Status St = S->renderAll();
@@ -580,7 +610,6 @@ void Viewer::rebuild(ViewerSession &V, GBuffer G,
   V.S = std::move(S);
   V.Initial = std::move(Init);
   V.Labels = std::move(Labels);
-  Encoder.encodeAll(V.S->image(), V.RGBA);
   V.Selected = -1;
   V.SelPixels.clear();
   V.SelRect = {};
@@ -602,6 +631,8 @@ void Viewer::select(ViewerSession &V, int K) {
     raise(404, St.diagnostics().empty() ? "no such object"
                                         : St.diagnostics()[0].Message);
   V.Selected = K;
+  V.Sent.clear();
+  V.SentSeq = 0;
   V.SpecFailed = false;
   V.SpecDiagnostics.clear();
   const GBuffer &G = V.S->gbuffer();
@@ -641,7 +672,8 @@ json Viewer::describeObject(const ViewerSession &V, size_t K) const {
   }
   return {{"index", K},
           {"name", O.Name},
-          {"shader", V.Labels[K]},
+          {"shader", V.Labels[K].Label},
+          {"shaderId", V.Labels[K].Id},
           {"function", O.Program->name()},
           {"params", Params},
           {"values", O.Params},
@@ -671,7 +703,7 @@ json Viewer::state(const ViewerSession &V) const {
           {"maxSessions", MaxSessions}};
 }
 
-json Viewer::frameHeader(const ViewerSession &V, double StartMs) const {
+json Viewer::frameHeader(const ViewerSession &V) const {
   const FrameStats &F = V.S->lastFrame();
   double ShadeMs = F.ShadeSeconds * 1e3;
   json H = {{"object", V.Selected},
@@ -690,8 +722,7 @@ json Viewer::frameHeader(const ViewerSession &V, double StartMs) const {
                                                    : json(nullptr)},
             {"bytesPerPixel", F.BytesPerPixel},
             {"pixels", F.Pixels},
-            {"update", V.Updates},
-            {"serverMs", StartMs}};
+            {"update", V.Updates}};
   if (auto Spec = V.S->specialization())
     if (Spec->info().Unspecialized)
       H["unspecializedReason"] = Spec->info().Reason;
@@ -700,33 +731,113 @@ json Viewer::frameHeader(const ViewerSession &V, double StartMs) const {
   return H;
 }
 
-/// Answers a binary frame: u32 (little-endian) header length, the JSON
-/// header with the rectangle, then its RGBA8 pixels row by row.
-void Viewer::sendFrame(const ViewerSession &V, json Header, Rect R,
+/// Answers a binary frame: a u32 (little-endian) header length N, the
+/// pixels in 8-bit sRGB, then the N bytes of the JSON header (last, so that
+/// its serverMs includes the encoding). The pixels are
+///  - Whole: the whole image as RGBA, row by row ("rgba8");
+///  - Object: the selected object's pixels in scan order as RGB, placed by
+///    the page from the id mask ("rgb8-object"; x, y, w, h is their
+///    bounding rectangle); or, when the page says it holds frame `seq` of
+///    the object (Have) and it is the last one sent, only what changed
+///    since ("rgb8-delta": a bit per object pixel, then the RGB of the
+///    pixels whose bit is set);
+///  - None: nothing (a frame that only reports the state).
+void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
+                       uint64_t Have, Clock::time_point Start,
                        httplib::Response &Res) const {
   const GBuffer &G = V.S->gbuffer();
+  Rect R = What == Pixels::Whole    ? Rect{0, 0, G.Width, G.Height}
+           : What == Pixels::Object ? V.SelRect
+                                    : Rect{};
+  std::string Body(4, '\0');
+  const char *Format = What == Pixels::Whole ? "rgba8" : "rgb8-object";
+  size_t Count = 0;
+  if (What == Pixels::Whole) {
+    Count = G.pixelCount();
+    Body.resize(4 + Count * 4);
+    Encoder.encodeRGBA(V.S->image(), &Body[4]);
+  } else if (What == Pixels::Object) {
+    Count = V.SelPixels.size();
+    std::vector<uint8_t> &Now = V.Scratch;
+    Now.resize(Count * 3);
+    Encoder.encodeRGB(V.S->image(), V.SelPixels,
+                      reinterpret_cast<char *>(Now.data()));
+    size_t Changed = Count;
+    std::string Delta;
+    if (Have != 0 && Have == V.SentSeq && V.Sent.size() == Now.size()) {
+      // Chunks of 8 * 4096 pixels: each its own mask bytes; a count per
+      // chunk places its changed pixels.
+      constexpr size_t Chunk = 8 * 4096;
+      size_t Chunks = (Count + Chunk - 1) / Chunk, MaskBytes = (Count + 7) / 8;
+      std::vector<size_t> Counts(Chunks + 1, 0);
+      Delta.assign(MaskBytes, '\0');
+      tbb::parallel_for(size_t(0), Chunks, [&](size_t C) {
+        size_t N = 0;
+        for (size_t K = C * Chunk, E = std::min(Count, K + Chunk); K < E; ++K)
+          if (std::memcmp(&Now[K * 3], &V.Sent[K * 3], 3)) {
+            Delta[K >> 3] = char(Delta[K >> 3] | (1 << (K & 7)));
+            ++N;
+          }
+        Counts[C + 1] = N;
+      });
+      for (size_t C = 0; C < Chunks; ++C)
+        Counts[C + 1] += Counts[C];
+      Changed = Counts[Chunks];
+      // Worth it unless most pixels changed.
+      if (MaskBytes + Changed * 3 < Count * 3 * 9 / 10) {
+        Delta.resize(MaskBytes + Changed * 3);
+        tbb::parallel_for(size_t(0), Chunks, [&](size_t C) {
+          char *Out = &Delta[MaskBytes + Counts[C] * 3];
+          for (size_t K = C * Chunk, E = std::min(Count, K + Chunk); K < E;
+               ++K)
+            if (Delta[K >> 3] & (1 << (K & 7))) {
+              std::memcpy(Out, &Now[K * 3], 3);
+              Out += 3;
+            }
+        });
+        Format = "rgb8-delta";
+        Header["base"] = V.SentSeq;
+      } else {
+        Delta.clear();
+        Changed = Count;
+      }
+    }
+    if (Delta.empty())
+      Body.append(reinterpret_cast<const char *>(Now.data()), Now.size());
+    else
+      Body += Delta;
+    Header["changed"] = Changed;
+    std::swap(V.Sent, Now);
+    Header["seq"] = V.SentSeq = ++SeqClock;
+  }
   Header["x"] = R.X;
   Header["y"] = R.Y;
   Header["w"] = R.W;
   Header["h"] = R.H;
   Header["width"] = G.Width;
   Header["height"] = G.Height;
-  Header["format"] = "rgba8";
+  Header["format"] = Format;
+  Header["count"] = Count;
+  Header["serverMs"] = msSince(Start);
   std::string H = Header.dump();
-  std::string Body;
-  Body.resize(4 + H.size() + size_t(R.W) * R.H * 4);
   uint32_t N = uint32_t(H.size());
   for (int K = 0; K < 4; ++K)
     Body[K] = char((N >> (8 * K)) & 0xFF);
-  std::memcpy(&Body[4], H.data(), H.size());
-  char *Out = &Body[4 + H.size()];
-  for (int Y = 0; Y < R.H; ++Y)
-    std::memcpy(Out + size_t(Y) * R.W * 4,
-                &V.RGBA[(size_t(R.Y + Y) * G.Width + R.X) * 4],
-                size_t(R.W) * 4);
+  Body += H;
   Res.set_header("Cache-Control", "no-store");
   Res.body = std::move(Body);
   Res.set_header("Content-Type", "application/octet-stream");
+}
+
+/// The optional "have" of an update or reset: the seq of the last frame of
+/// the object the page applied (0: none).
+uint64_t haveSeq(const json &B) {
+  auto It = B.find("have");
+  if (It == B.end() || It->is_null())
+    return 0;
+  if (!It->is_number_unsigned())
+    raise(400, "\"have\" must be a frame's seq (a non-negative integer)");
+  return It->get<uint64_t>();
 }
 
 //===----------------------------------------------------------------------===//
@@ -778,13 +889,14 @@ void Viewer::handleFrame(const json &B, httplib::Response &Res) {
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
   const GBuffer &G = V->S->gbuffer();
-  sendFrame(*V, frameHeader(*V, msSince(T0)), Rect{0, 0, G.Width, G.Height},
-            Res);
+  (void)G;
+  sendFrame(*V, frameHeader(*V), Pixels::Whole, 0, T0, Res);
 }
 
 /// The object id of every pixel (0: none, k: object k-1), one byte a pixel
-/// for up to 255 objects, else two (little-endian): the page draws the
-/// selected object's outline from it.
+/// for up to 255 objects, else two (little-endian), laid out as a frame (u32
+/// header length, ids, JSON header): the page draws the selected object's
+/// outline from it and places "rgb8-object" pixels with it.
 void Viewer::handleIds(const json &B, httplib::Response &Res) {
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
@@ -792,18 +904,18 @@ void Viewer::handleIds(const json &B, httplib::Response &Res) {
   unsigned Bytes = G.Objects.size() < 256 ? 1 : 2;
   std::string H = json{{"width", G.Width}, {"height", G.Height},
                        {"bytes", Bytes}}.dump();
-  std::string Body(4 + H.size() + G.pixelCount() * Bytes, '\0');
+  std::string Body(4 + G.pixelCount() * Bytes, '\0');
   uint32_t N = uint32_t(H.size());
   for (int K = 0; K < 4; ++K)
     Body[K] = char((N >> (8 * K)) & 0xFF);
-  std::memcpy(&Body[4], H.data(), H.size());
-  char *Out = &Body[4 + H.size()];
+  char *Out = &Body[4];
   for (size_t K = 0; K < G.pixelCount(); ++K) {
     uint32_t Id = std::min<uint32_t>(G.ObjectId[K], 65535);
     Out[K * Bytes] = char(Id & 0xFF);
     if (Bytes == 2)
       Out[K * 2 + 1] = char(Id >> 8);
   }
+  Body += H;
   Res.set_header("Cache-Control", "no-store");
   Res.body = std::move(Body);
   Res.set_header("Content-Type", "application/octet-stream");
@@ -851,6 +963,7 @@ void Viewer::handleSelect(const json &B, httplib::Response &Res) {
 /// empty rectangle that only reports the state.
 void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
   auto T0 = Clock::now();
+  uint64_t Have = haveSeq(B);
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
   size_t K = selectedIndex(*V);
@@ -909,11 +1022,13 @@ void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
   }
 
   if (Values.empty() && !Reshade)
-    return sendFrame(*V, frameHeader(*V, msSince(T0)), Rect{}, Res);
+    return sendFrame(*V, frameHeader(*V), Pixels::None, 0, T0, Res);
 
   // The values were checked above, so a failure here is the background
   // compile's: it is reported once, and the unspecialized shader serves on.
+  auto T1 = Clock::now();
   Status St = Values.empty() ? V->S->reshade() : V->S->setValues(Values);
+  double SessionMs = msSince(T1);
   if (!St) {
     V->SpecFailed = true;
     V->SpecDiagnostics = diagnosticLines(St.diagnostics());
@@ -922,11 +1037,14 @@ void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
       raise(500, "cannot shade", diagnosticLines(St.diagnostics()));
   }
   shaded(*V);
-  sendFrame(*V, frameHeader(*V, msSince(T0)), V->SelRect, Res);
+  json H = frameHeader(*V);
+  H["sessionMs"] = SessionMs;
+  sendFrame(*V, H, Pixels::Object, Have, T0, Res);
 }
 
 void Viewer::handleReset(const json &B, httplib::Response &Res) {
   auto T0 = Clock::now();
+  uint64_t Have = haveSeq(B);
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
   selectedIndex(*V);
@@ -939,7 +1057,7 @@ void Viewer::handleReset(const json &B, httplib::Response &Res) {
       raise(500, "cannot shade", diagnosticLines(St.diagnostics()));
   }
   shaded(*V);
-  sendFrame(*V, frameHeader(*V, msSince(T0)), V->SelRect, Res);
+  sendFrame(*V, frameHeader(*V), Pixels::Object, Have, T0, Res);
 }
 
 /// {session, width, height}: a new G-buffer at that size (a new Session),
@@ -988,8 +1106,8 @@ void Viewer::handleShader(const json &B, httplib::Response &Res) {
   Init[K].Program = *Sh;
   Init[K].Params = (*Sh)->defaultValues();
   Current[K].clear();
-  std::vector<std::string> Labels = V->Labels;
-  Labels[K] = Label;
+  std::vector<ShaderRef> Labels = V->Labels;
+  Labels[K] = {Id, Label};
   rebuild(*V, GBuffer(V->S->gbuffer()), std::move(Init), Current,
           std::move(Labels), K, {});
   json J = state(*V);

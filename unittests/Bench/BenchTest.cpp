@@ -106,6 +106,7 @@ TEST(BenchTest, QuickRunReportsEveryColumnForEveryParameter) {
         for (const char *K : {"bytes_per_pixel", "reader_input_bytes"})
           EXPECT_TRUE(M.contains(K) && M[K].is_number_unsigned()) << W << K;
         EXPECT_TRUE(M["unspecialized"].is_boolean()) << W;
+        EXPECT_TRUE(M["reader_is_original"].is_boolean()) << W;
       }
       ASSERT_TRUE(Row["exact"]["verified"].is_boolean()) << Where;
       EXPECT_TRUE(Row["exact"]["verified"].get<bool>()) << Where;

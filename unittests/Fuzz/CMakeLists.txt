@@ -1,4 +1,6 @@
 # The fuzzer's own tests, and the fuzzer run as a test (docs/testing.md).
+# Everything here is labelled fuzz: ctest -L fuzz.
+set_property(DIRECTORY PROPERTY LABELS fuzz)
 shaderjit_unittest(FuzzTests
   FuzzTest.cpp)
 target_link_libraries(FuzzTests PRIVATE shaderjitFuzz)
@@ -13,11 +15,24 @@ set_tests_properties(FuzzDifferential PROPERTIES
   LABELS fuzz TIMEOUT 900
   PASS_REGULAR_EXPRESSION "200 passed, 0 failed")
 
-# The reduced failures the fuzzer found, one shader per file with its case in
-# the header. Disabled until they are fixed: run it with
-#   ctest -L fuzz-regression   (after removing DISABLED, or)
-#   shaderjit-fuzz --replay unittests/Fuzz/regressions
-add_test(NAME FuzzRegressions
-  COMMAND shaderjit-fuzz --replay ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
-set_tests_properties(FuzzRegressions PROPERTIES
-  LABELS "fuzz;fuzz-regression" DISABLED TRUE)
+# The reduced failures the fuzzer found (regressions/NNN-name.c, the case in
+# the header), one test each: FuzzRegression.NNN-name, labelled
+# fuzz-regression. Those listed here are open bugs and stay disabled until
+# fixed; remove a name when its fix lands, so that the test guards it.
+#   ctest -L fuzz-regression
+#   shaderjit-fuzz --replay unittests/Fuzz/regressions --no-isolate
+set(SHADERJIT_FUZZ_OPEN_REGRESSIONS
+  002-reader-segv-loop-exit-phi
+  003-reader-segv-plane-select)
+file(GLOB SHADERJIT_FUZZ_REGRESSIONS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*.c)
+foreach(File ${SHADERJIT_FUZZ_REGRESSIONS})
+  get_filename_component(Name ${File} NAME_WE)
+  add_test(NAME FuzzRegression.${Name}
+    COMMAND shaderjit-fuzz --replay ${File} --no-isolate)
+  set_tests_properties(FuzzRegression.${Name} PROPERTIES
+    LABELS "fuzz;fuzz-regression" TIMEOUT 300)
+  if(Name IN_LIST SHADERJIT_FUZZ_OPEN_REGRESSIONS)
+    set_tests_properties(FuzzRegression.${Name} PROPERTIES DISABLED TRUE)
+  endif()
+endforeach()

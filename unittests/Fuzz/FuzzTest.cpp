@@ -73,7 +73,7 @@ TEST(ShaderGeneratorTest, ShadersCoverTheDialect) {
       "return;", "noise(", "VecNormalize(", "VecCross(", "VecDot(",
       "trans_vector(model_inverse, world_position)", "pow(fabs(",
       "sqrt(fabs(", "smoothstep(", "mix(", "clamp(", "floor(", "exp(clamp(",
-      "fmin(", "fmax(", "sin(", "cos(", "fz_int(", "bool ", " % ",
+      "fmin(", "fmax(", "sin(", "cos(", "atan2(", "asin(clamp(", "tan(", "fz_int(", "bool ", " % ",
       "(i % ", "(j % ", "depth * ", "double fzh", "int fzh", "Vec fzh",
       "SetPixelColor(j, i, rgb, dib);", "+= ", ".x = "};
   std::set<std::string> Missing(std::begin(Constructs), std::end(Constructs));

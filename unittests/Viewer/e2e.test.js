@@ -102,6 +102,9 @@ test('drag the floor amplitude: the canvas equals shaderjit render', async () =>
   const after = await canvasPixels(page);
   assert.ok(countMismatches(before, after) > 1000, 'the image did not change');
   await expectRender(page, 320, 243, value);
+  // The drag's frames were deltas on the previous one, and full ones.
+  const formats = await page.evaluate(() => window.viewer.formats);
+  assert.ok(formats['rgb8-delta'] > 0 && formats['rgb8-object'] > 0, JSON.stringify(formats));
 
   const source = await page.textContent('#st-source');
   assert.match(source, /cache reader/);
@@ -112,6 +115,9 @@ test('drag the floor amplitude: the canvas equals shaderjit render', async () =>
 
 test('specialize on several parameters, then move one', async () => {
   const { page } = browser;
+  // The set so far (amplitude) is checked; specialize on ks and kd.
+  assert.ok(await page.isChecked('input[type=checkbox][data-param=amplitude]'));
+  await page.uncheck('input[type=checkbox][data-param=amplitude]');
   await page.check('input[type=checkbox][data-param=ks]');
   await page.check('input[type=checkbox][data-param=kd]');
   await page.click('#specialize');

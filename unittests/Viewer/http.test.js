@@ -211,7 +211,9 @@ test('refuses unknown objects and parameters', async () => {
   r = await post(server, '/api/update', { session, params: ['red'], values: { red: 0.25 } });
   assert.equal(r.status, 200);
   const f = parseFrame(r.buf);
-  assert.equal(f.pixels.length, f.header.w * f.header.h * 4);
+  assert.equal(f.header.format, 'rgb8-object');
+  assert.equal(f.pixels.length, f.header.count * 3);
+  assert.ok(f.header.count > 0 && f.header.count <= f.header.w * f.header.h);
   assert.equal(f.header.values[0], 0.25);
   await assertAlive();
 });

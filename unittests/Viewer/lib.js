@@ -73,11 +73,12 @@ async function post(server, route, body, { raw = false, headers = {} } = {}) {
   return out;
 }
 
-/// Splits a binary frame into its JSON header and pixel bytes.
+/// Splits a binary frame (u32 header length N, pixels, N bytes of JSON
+/// header) into its header and pixel bytes.
 function parseFrame(buf) {
   const n = buf.readUInt32LE(0);
-  const header = JSON.parse(buf.subarray(4, 4 + n).toString('utf8'));
-  return { header, pixels: buf.subarray(4 + n) };
+  const header = JSON.parse(buf.subarray(buf.length - n).toString('utf8'));
+  return { header, pixels: buf.subarray(4, buf.length - n) };
 }
 
 /// Sends Text verbatim on a fresh connection; resolves with the status

@@ -26,6 +26,8 @@
     updateTimes: [],    // when they arrived (for updates/s)
     lastLoaderMs: null,
     error: null,
+    seq: 0,             // the last object frame applied (deltas build on it)
+    formats: {},        // frames applied, by format
   };
   window.viewer = viewer;
 
@@ -53,10 +55,12 @@
     return binary ? res.arrayBuffer() : res.json();
   }
 
+  /// A frame: u32 header length N, the pixels, then N bytes of JSON header.
   function parseFrame(buf) {
     const n = new DataView(buf).getUint32(0, true);
-    const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buf, 4, n)));
-    return {header, buf, offset: 4 + n};
+    const header = JSON.parse(new TextDecoder().decode(
+      new Uint8Array(buf, buf.byteLength - n, n)));
+    return {header, buf, offset: 4, length: buf.byteLength - 4 - n};
   }
 
   let busy = false;
@@ -165,11 +169,13 @@
       api('frame', {session: viewer.session}, true),
       api('ids', {session: viewer.session}, true),
     ]);
+    viewer.frameData = new ImageData(st.width, st.height);
     applyFrame(parseFrame(frame), false);
     const f = parseFrame(ids);
     viewer.ids = f.header.bytes === 1
       ? new Uint8Array(ids, f.offset, st.width * st.height)
-      : new Uint16Array(ids.slice(f.offset));
+      : new Uint16Array(ids.slice(f.offset, f.offset + f.length));
+    indexSelection();
     fit();
     $('scene-name').textContent = st.scene + ', ' + st.width + 'x' + st.height;
     renderResolutions();
@@ -184,7 +190,8 @@
     const view = $('view');
     const availW = Math.max(160, view.clientWidth);
     const top = $('stage').getBoundingClientRect().top + window.scrollY;
-    const availH = Math.max(120, window.innerHeight - top - 48);
+    const below = $('stats').offsetHeight + 24;
+    const availH = Math.max(120, window.innerHeight - top - below);
     const scale = Math.min(availW / canvas.width, availH / canvas.height);
     const w = Math.floor(canvas.width * scale), h = Math.floor(canvas.height * scale);
     for (const c of [canvas, outline]) {
@@ -192,6 +199,8 @@
       c.style.height = h + 'px';
     }
     $('stage').classList.toggle('pixelated', scale > 1);
+    $('stats').style.maxWidth = Math.max(w, 480) + 'px';
+    $('hint').style.maxWidth = Math.max(w, 480) + 'px';
   }
   let fitTimer = null;
   window.addEventListener('resize', () => {
@@ -199,8 +208,28 @@
     fitTimer = setTimeout(() => { fit(); drawOutline(); }, 100);
   });
 
+  /// The selected object's pixel indices in scan order: where the pixels of
+  /// an "rgb8-object" frame go.
+  function indexSelection() {
+    const st = viewer.state, ids = viewer.ids;
+    viewer.selIndex = null;
+    viewer.seq = 0;
+    if (!st || st.selected === null || !ids)
+      return;
+    const id = st.selected + 1;
+    let n = 0;
+    for (let k = 0; k < ids.length; k++)
+      n += ids[k] === id;
+    const idx = new Uint32Array(n);
+    for (let k = 0, i = 0; k < ids.length; k++)
+      if (ids[k] === id)
+        idx[i++] = k;
+    viewer.selIndex = idx;
+  }
+
   function adoptState(st) {
     viewer.state = st;
+    indexSelection();
     renderObject();
     drawOutline();
   }
@@ -209,9 +238,52 @@
 
   function applyFrame(f, count) {
     const h = f.header;
+    const data = viewer.frameData.data;
+    if (h.format === 'rgba8' && h.count === data.length / 4) {
+      data.set(new Uint8Array(f.buf, f.offset, h.count * 4));
+    } else if (h.format === 'rgb8-object' || h.format === 'rgb8-delta') {
+      const idx = viewer.selIndex;
+      if (!idx || idx.length !== h.count ||
+          (h.format === 'rgb8-delta' && h.base !== viewer.seq)) {
+        // Out of step with the server: take the whole image, and a full
+        // frame next time.
+        viewer.seq = 0;
+        enqueue(() => withSession(async () =>
+          applyFrame(parseFrame(await api('frame', {session: viewer.session}, true)), false)));
+        return;
+      }
+      if (h.format === 'rgb8-object') {
+        const src = new Uint8Array(f.buf, f.offset, h.count * 3);
+        for (let i = 0, j = 0; i < idx.length; i++, j += 3) {
+          const o = idx[i] << 2;
+          data[o] = src[j];
+          data[o + 1] = src[j + 1];
+          data[o + 2] = src[j + 2];
+        }
+      } else {
+        // A bit per object pixel, then the RGB of those whose bit is set.
+        const maskBytes = (h.count + 7) >> 3;
+        const mask = new Uint8Array(f.buf, f.offset, maskBytes);
+        const src = new Uint8Array(f.buf, f.offset + maskBytes, h.changed * 3);
+        let j = 0;
+        for (let b = 0; b < maskBytes; b++) {
+          let m = mask[b];
+          while (m) {
+            const bit = 31 - Math.clz32(m & -m);
+            m &= m - 1;
+            const o = idx[(b << 3) + bit] << 2;
+            data[o] = src[j];
+            data[o + 1] = src[j + 1];
+            data[o + 2] = src[j + 2];
+            j += 3;
+          }
+        }
+      }
+      viewer.seq = h.seq;
+    }
+    viewer.formats[h.format] = (viewer.formats[h.format] || 0) + 1;
     if (h.w > 0 && h.h > 0) {
-      const px = new Uint8ClampedArray(f.buf, f.offset, h.w * h.h * 4);
-      ctx.putImageData(new ImageData(px, h.w, h.h), h.x, h.y);
+      ctx.putImageData(viewer.frameData, 0, 0, h.x, h.y, h.w, h.h);
       if (count) {
         viewer.frames++;
         const now = performance.now();
@@ -235,12 +307,16 @@
       body.values = p.values;
     if (p.reshade)
       body.reshade = true;
+    if (viewer.seq)
+      body.have = viewer.seq;
     const t0 = performance.now();
     const buf = await withSession(() => api('update', body, true));
     if (!buf)
       return;
+    const t1 = performance.now();
     const f = parseFrame(buf);
     applyFrame(f, true);
+    viewer.timing = {fetchMs: t1 - t0, drawMs: performance.now() - t1};
     onHeader(f.header, performance.now() - t0);
   }
 
@@ -314,6 +390,7 @@
     const o = selectedObject();
     const box = $('params');
     box.textContent = '';
+    checkedFor = null;
     $('diagnostics').hidden = true;
     for (const id of ['shader-select', 'shader-open', 'specialize', 'reset'])
       $(id).disabled = !o;
@@ -323,6 +400,8 @@
       return;
     }
     $('object-name').textContent = o.name;
+    if (o.shaderId)
+      $('shader-select').value = o.shaderId;
     $('object-shader').textContent = 'shader ' + o.shader + ' (function ' + o.function +
                                      '), ' + o.params.length + ' control parameters';
     o.params.forEach((p, i) => {
@@ -399,21 +478,28 @@
     syncParams();
   }
 
+  let checkedFor = null;  // the set the checkboxes were last set from
+
   /// Shows the server's values and parameter set in the panel.
   function syncParams() {
     const o = selectedObject();
     if (!o)
       return;
     const set = viewer.state.params || [];
+    // The checkboxes follow the set when it changes, and are the user's
+    // otherwise.
+    const setChanged = JSON.stringify(set) !== checkedFor;
+    checkedFor = JSON.stringify(set);
     o.params.forEach((p, i) => {
       const row = $('params').children[i];
       if (!row)
         return;
       const [check, label, slider, number] = row.children;
       label.classList.toggle('in-set', set.includes(p.name));
+      if (setChanged)
+        check.checked = set.includes(p.name);
       if (p.name === activeParam)
         return;
-      check.checked = set.includes(p.name);
       slider.value = o.values[i];
       if (document.activeElement !== number)
         number.value = o.values[i];
@@ -534,7 +620,8 @@
     pending = null;
     enqueue(() => withSession(async () => {
       const t0 = performance.now();
-      const f = parseFrame(await api('reset', {session: viewer.session}, true));
+      const f = parseFrame(await api('reset', {session: viewer.session,
+                                               have: viewer.seq || undefined}, true));
       applyFrame(f, true);
       activeParam = null;
       onHeader(f.header, performance.now() - t0);

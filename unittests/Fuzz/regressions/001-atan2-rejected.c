@@ -7,8 +7,9 @@
  *   calls 'atan2'
  * (every other math function of the header compiles). Expected: the shader
  * compiles, and the case below passes like any other (loader then reader
- * equal to the original, bit for bit). The generator leaves atan2 out
- * (GeneratorOptions::UseAtan2) until this is fixed.
+ * equal to the original, bit for bit). Fixed in 4a5576d (libm functions
+ * without an LLVM intrinsic are accepted); the generator uses atan2 again
+ * (GeneratorOptions::UseAtan2).
  * Parameter set: p
  * Replay: shaderjit-fuzz --replay unittests/Fuzz/regressions/001-atan2-rejected.c
  * @fuzz size 64 48
