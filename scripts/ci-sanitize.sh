@@ -16,7 +16,9 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
 # The embedding example links an uninstrumented program against the
 # instrumented library; it runs in the plain build.
-ctest --test-dir build-asan --output-on-failure -j2 -E 'EmbeddingExample'
+# The differential fuzz test runs in the plain build; here it would take
+# several times as long.
+ctest --test-dir build-asan --output-on-failure -j2 -E 'EmbeddingExample' -LE fuzz
 
 # Fuzz the front end from the invalid-shader corpus and the shipped shaders.
 corpus=$(mktemp -d)

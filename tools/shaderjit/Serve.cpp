@@ -1151,6 +1151,12 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
   Svr.set_read_timeout(3);
   Svr.set_write_timeout(10);
   Svr.set_tcp_nodelay(true);
+  // SO_REUSEADDR (a restart may bind at once) but not httplib's default
+  // SO_REUSEPORT, with which a second server would silently share the port.
+  Svr.set_socket_options([](socket_t Sock) {
+    int Yes = 1;
+    setsockopt(Sock, SOL_SOCKET, SO_REUSEADDR, &Yes, sizeof(Yes));
+  });
   Svr.new_task_queue = [] { return new httplib::ThreadPool(16); };
 
   Svr.set_pre_routing_handler([LoopbackOnly](const httplib::Request &Q,

@@ -29,6 +29,8 @@ struct Expectation {
   std::string File, Diagnostic;
 };
 
+void PrintTo(const Expectation &E, std::ostream *OS) { *OS << E.File; }
+
 std::vector<Expectation> loadExpectations() {
   std::vector<Expectation> Out;
   std::ifstream In(CorpusDir + "/EXPECTED");

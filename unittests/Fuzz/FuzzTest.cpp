@@ -85,6 +85,9 @@ TEST(ShaderGeneratorTest, ShadersCoverTheDialect) {
                                                     : std::next(It);
     for (const GeneratedParam &P : G.Params)
       (P.IsInt ? IntParams : DoubleParams) += 1;
+    // The reducer's loop-termination check holds on every generated shader
+    // (the wN convention of ShaderGenerator.cpp).
+    EXPECT_TRUE(loopsTerminate(splitLines(G.Source))) << "seed " << Seed;
     // No division by anything but a non-zero constant or 1 + |x|.
     for (size_t At = G.Source.find(" / "); At != std::string::npos;
          At = G.Source.find(" / ", At + 1)) {

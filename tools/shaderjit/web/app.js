@@ -126,7 +126,7 @@
           /unknown session/.test(e.message)) {
         setStatus('session expired; starting a new one');
         sessionStorage.removeItem('shaderjit-session');
-        await startSession({});
+        await startSession({width: canvas.width, height: canvas.height});
         return null;
       }
       throw e;
