@@ -19,3 +19,8 @@ shaderjit_component(shaderjitFrontend
   ${EMBEDDED})
 target_include_directories(shaderjitFrontend PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(shaderjitFrontend PUBLIC shaderjitRender PRIVATE shaderjit_llvm)
+
+# Coverage feedback for the libFuzzer target comes from the front end itself.
+if(SHADERJIT_LIBFUZZER)
+  target_compile_options(shaderjitFrontend PRIVATE -fsanitize=fuzzer-no-link)
+endif()
