@@ -23,6 +23,7 @@ namespace shaderjit {
 namespace fuzz {
 
 const char *volatile CurrentPhase = nullptr;
+bool InjectFault = false;
 
 size_t Fixture::pixelCount() const {
   size_t N = 0;
@@ -54,7 +55,7 @@ double randomValue(const ParamInfo &P, Random &R) {
   else
     V = Lo + (Hi - Lo) * R.unit();
   if (P.Type == ParamInfo::Kind::Int)
-    V = std::round(V);
+    V = std::round(V) + 0.0; // no -0
   return V;
 }
 
@@ -177,6 +178,13 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
         RunError("the reader", St);
         break;
       }
+      if (InjectFault && S.source().find("noise(") != std::string::npos)
+        for (double &R : Got.R) {
+          uint64_t Bits;
+          std::memcpy(&Bits, &R, 8);
+          Bits ^= 1;
+          std::memcpy(&R, &Bits, 8);
+        }
       CurrentPhase = "original";
       if (Status St = Orig.run(Span, U, Want); !St) {
         RunError("the original", St);

@@ -99,6 +99,12 @@ struct CaseResult {
   double RunSeconds = 0;        ///< loaders, readers and originals
 };
 
+/// Testing the tester: when set, runCase flips the lowest bit of the
+/// reader's red channel on every pixel of shaders whose source contains
+/// "noise(", so that the whole failure path (report, reduction, files) can
+/// be exercised (shaderjit-fuzz --self-test).
+extern bool InjectFault;
+
 /// Specializes S on C.Set and compares every reader against Orig.
 CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
                    const TestCase &C, const Fixture &F);

@@ -917,6 +917,10 @@ int main(int Argc, char **Argv) {
                  "instead of fuzzing");
   App.add_option("--worker", O.WorkerState, "(internal) run as a worker")
       ->group("");
+  App.add_flag("--self-test", InjectFault,
+               "Test the tester: corrupt the reader's output of every shader "
+               "that calls noise, so that each such shader fails and is "
+               "reduced");
   try {
     App.parse(Argc, Argv);
   } catch (const CLI::ParseError &E) {

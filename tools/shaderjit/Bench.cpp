@@ -322,6 +322,8 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   J["reader_input_bytes"] = Info.ReaderInputBytes;
   J["floor_ms"] = FloorMs;
   J["reader_over_floor"] = FloorMs > 0 ? SR.Median / FloorMs : 0.0;
+  // The fastest run: what the kernel attains when the machine lets it.
+  J["reader_min_over_floor"] = FloorMs > 0 ? SR.Min / FloorMs : 0.0;
   J["unspecialized"] = Info.Unspecialized;
   J["reader_is_original"] = Info.ReaderIsOriginal;
   if (Info.Unspecialized || Info.ReaderIsOriginal)
@@ -542,8 +544,8 @@ std::string markdown(const Json &Results) {
         << Sh["note"].get<std::string>() << "\n\n";
       O << "| Parameter | User Shader | Cache Loader | Cache Reader | Ratio |"
         << (IsTexture ? " Paper ratio |" : "")
-        << " B/px | Reader / floor | Loader / user | Verified | Fast reader "
-           "| Fast ratio | Fast max error |\n"
+        << " B/px | Reader / floor (min) | Loader / user | Verified | Fast "
+           "reader | Fast ratio | Fast max error |\n"
         << "| --- | ---: | ---: | ---: | ---: |" << (IsTexture ? " ---: |" : "")
         << " ---: | ---: | ---: | :---: | ---: | ---: | ---: |\n";
       for (const Json &R : Sh["rows"]) {
@@ -556,7 +558,8 @@ std::string markdown(const Json &Results) {
           O << " " << ratio(R["paper_ratio"].get<double>()) << " |";
         O << " " << E["bytes_per_pixel"].get<unsigned>()
           << (readerIsOriginal(E) ? " (reader = original)" : "") << " | "
-          << ratio(E["reader_over_floor"].get<double>()) << " | "
+          << ratio(E["reader_over_floor"].get<double>()) << " ("
+          << ratio(E["reader_min_over_floor"].get<double>()) << ") | "
           << ratio(E["loader_over_original"].get<double>()) << " | "
           << (E["verified"].get<bool>() ? "yes" : "**NO**") << " | "
           << ms(F["reader_ms"]["median"].get<double>()) << " | "

@@ -144,19 +144,17 @@ public:
     return code(U);
   }
 
-  /// Encodes the pixels Indices of Img, in order, as RGB (3 bytes each).
+  /// Encodes the pixels Indices[Begin, End) of Img as RGB (3 bytes each) at
+  /// Out + 3 * Begin.
   void encodeRGB(const Image &Img, const std::vector<uint32_t> &Indices,
-                 char *Out) const {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, Indices.size(), 32768),
-                      [&](const tbb::blocked_range<size_t> &R) {
-                        for (size_t K = R.begin(); K != R.end(); ++K) {
-                          const float *Px = &Img.RGB[size_t(Indices[K]) * 3];
-                          char *O = Out + K * 3;
-                          O[0] = char((*this)(Px[0]));
-                          O[1] = char((*this)(Px[1]));
-                          O[2] = char((*this)(Px[2]));
-                        }
-                      });
+                 size_t Begin, size_t End, uint8_t *Out) const {
+    for (size_t K = Begin; K != End; ++K) {
+      const float *Px = &Img.RGB[size_t(Indices[K]) * 3];
+      uint8_t *O = Out + K * 3;
+      O[0] = (*this)(Px[0]);
+      O[1] = (*this)(Px[1]);
+      O[2] = (*this)(Px[2]);
+    }
   }
   /// Encodes the whole image as opaque RGBA (4 bytes a pixel).
   void encodeRGBA(const Image &Img, char *Out) const {
@@ -507,14 +505,14 @@ private:
   json describeObject(const ViewerSession &V, size_t K) const;
   json frameHeader(const ViewerSession &V) const;
   void sendFrame(ViewerSession &V, json Header, Pixels What, uint64_t Have,
-                 Clock::time_point Start, httplib::Response &Res) const;
+                 Clock::time_point Start, httplib::Response &Res);
   /// Numbers the object frames sent, across sessions.
-  mutable std::atomic<uint64_t> SeqClock{0};
+  std::atomic<uint64_t> SeqClock{0};
   /// A parameter set is selected and its compile has not finished.
   static bool compiling(const ViewerSession &V) {
     return !V.S->selectedParams().empty() && !V.S->specializationReady();
   }
-  /// Records what shaded the last frame and encodes the object's pixels.
+  /// Records what shaded the frame just shaded.
   void shaded(ViewerSession &V) {
     ++V.Updates;
     const FrameStats &F = V.S->lastFrame();
@@ -744,7 +742,7 @@ json Viewer::frameHeader(const ViewerSession &V) const {
 ///  - None: nothing (a frame that only reports the state).
 void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
                        uint64_t Have, Clock::time_point Start,
-                       httplib::Response &Res) const {
+                       httplib::Response &Res) {
   const GBuffer &G = V.S->gbuffer();
   Rect R = What == Pixels::Whole    ? Rect{0, 0, G.Width, G.Height}
            : What == Pixels::Object ? V.SelRect
@@ -760,37 +758,44 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
     Count = V.SelPixels.size();
     std::vector<uint8_t> &Now = V.Scratch;
     Now.resize(Count * 3);
-    Encoder.encodeRGB(V.S->image(), V.SelPixels,
-                      reinterpret_cast<char *>(Now.data()));
     size_t Changed = Count;
-    std::string Delta;
-    if (Have != 0 && Have == V.SentSeq && V.Sent.size() == Now.size()) {
-      // Chunks of 8 * 4096 pixels: each its own mask bytes; a count per
-      // chunk places its changed pixels.
+    bool Delta = Have != 0 && Have == V.SentSeq && V.Sent.size() == Now.size();
+    if (Delta) {
+      // One pass encodes, compares with the last frame sent and sets the
+      // mask bits, in chunks of 8 * 4096 pixels (each owns its mask bytes)
+      // that count their changed pixels; a second places those.
       constexpr size_t Chunk = 8 * 4096;
       size_t Chunks = (Count + Chunk - 1) / Chunk, MaskBytes = (Count + 7) / 8;
       std::vector<size_t> Counts(Chunks + 1, 0);
-      Delta.assign(MaskBytes, '\0');
+      Body.reserve(4 + MaskBytes + Count * 3 + 4096);
+      Body.resize(4 + MaskBytes);
+      uint8_t *Mask = reinterpret_cast<uint8_t *>(&Body[4]);
       tbb::parallel_for(size_t(0), Chunks, [&](size_t C) {
-        size_t N = 0;
-        for (size_t K = C * Chunk, E = std::min(Count, K + Chunk); K < E; ++K)
-          if (std::memcmp(&Now[K * 3], &V.Sent[K * 3], 3)) {
-            Delta[K >> 3] = char(Delta[K >> 3] | (1 << (K & 7)));
+        size_t Begin = C * Chunk, End = std::min(Count, Begin + Chunk), N = 0;
+        Encoder.encodeRGB(V.S->image(), V.SelPixels, Begin, End, Now.data());
+        for (size_t K = Begin; K < End; ++K) {
+          const uint8_t *A = &Now[K * 3], *B = &V.Sent[K * 3];
+          if ((A[0] ^ B[0]) | (A[1] ^ B[1]) | (A[2] ^ B[2])) {
+            Mask[K >> 3] = uint8_t(Mask[K >> 3] | (1u << (K & 7)));
             ++N;
           }
+        }
         Counts[C + 1] = N;
       });
       for (size_t C = 0; C < Chunks; ++C)
         Counts[C + 1] += Counts[C];
       Changed = Counts[Chunks];
       // Worth it unless most pixels changed.
-      if (MaskBytes + Changed * 3 < Count * 3 * 9 / 10) {
-        Delta.resize(MaskBytes + Changed * 3);
+      Delta = MaskBytes + Changed * 3 < Count * 3 * 9 / 10;
+      if (Delta) {
+        Body.resize(4 + MaskBytes + Changed * 3);
+        Mask = reinterpret_cast<uint8_t *>(&Body[4]);
+        char *Pix = &Body[4 + MaskBytes];
         tbb::parallel_for(size_t(0), Chunks, [&](size_t C) {
-          char *Out = &Delta[MaskBytes + Counts[C] * 3];
+          char *Out = Pix + Counts[C] * 3;
           for (size_t K = C * Chunk, E = std::min(Count, K + Chunk); K < E;
                ++K)
-            if (Delta[K >> 3] & (1 << (K & 7))) {
+            if (Mask[K >> 3] & (1u << (K & 7))) {
               std::memcpy(Out, &Now[K * 3], 3);
               Out += 3;
             }
@@ -798,14 +803,21 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
         Format = "rgb8-delta";
         Header["base"] = V.SentSeq;
       } else {
-        Delta.clear();
+        Body.resize(4);
         Changed = Count;
       }
+    } else {
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, Count, 32768),
+          [&](const tbb::blocked_range<size_t> &B) {
+            Encoder.encodeRGB(V.S->image(), V.SelPixels, B.begin(), B.end(),
+                              Now.data());
+          });
     }
-    if (Delta.empty())
+    if (!Delta) {
+      Body.reserve(4 + Now.size() + 4096);
       Body.append(reinterpret_cast<const char *>(Now.data()), Now.size());
-    else
-      Body += Delta;
+    }
     Header["changed"] = Changed;
     std::swap(V.Sent, Now);
     Header["seq"] = V.SentSeq = ++SeqClock;
@@ -888,8 +900,6 @@ void Viewer::handleFrame(const json &B, httplib::Response &Res) {
   auto T0 = Clock::now();
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
-  const GBuffer &G = V->S->gbuffer();
-  (void)G;
   sendFrame(*V, frameHeader(*V), Pixels::Whole, 0, T0, Res);
 }
 

@@ -101,7 +101,8 @@ TEST(BenchTest, QuickRunReportsEveryColumnForEveryParameter) {
         for (const char *K : {"original_ms", "loader_ms", "reader_ms"})
           expectStats(M[K], W + "." + K);
         for (const char *K :
-             {"ratio", "loader_over_original", "floor_ms", "reader_over_floor"})
+             {"ratio", "loader_over_original", "floor_ms", "reader_over_floor",
+              "reader_min_over_floor"})
           expectPositive(M, K, W);
         for (const char *K : {"bytes_per_pixel", "reader_input_bytes"})
           EXPECT_TRUE(M.contains(K) && M[K].is_number_unsigned()) << W << K;

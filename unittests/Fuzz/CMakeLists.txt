@@ -15,6 +15,15 @@ set_tests_properties(FuzzDifferential PROPERTIES
   LABELS fuzz TIMEOUT 900
   PASS_REGULAR_EXPRESSION "200 passed, 0 failed")
 
+# The tester tested: with --self-test the driver corrupts the reader's output
+# of shaders that call noise, and must report, reduce and save those.
+add_test(NAME FuzzSelfTest
+  COMMAND shaderjit-fuzz --count 4 --seed 7 --self-test --max-reductions 1
+          --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-self-test)
+set_tests_properties(FuzzSelfTest PROPERTIES
+  TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "failed: seed [0-9]+ {[^}]*}: mismatch, case in")
+
 # The reduced failures the fuzzer found (regressions/NNN-name.c, the case in
 # the header), one test each: FuzzRegression.NNN-name, labelled
 # fuzz-regression. Those listed here are open bugs and stay disabled until
@@ -23,7 +32,8 @@ set_tests_properties(FuzzDifferential PROPERTIES
 #   shaderjit-fuzz --replay unittests/Fuzz/regressions --no-isolate
 set(SHADERJIT_FUZZ_OPEN_REGRESSIONS
   002-reader-segv-loop-exit-phi
-  003-reader-segv-plane-select)
+  003-reader-segv-plane-select
+  004-reader-segv-component-store)
 file(GLOB SHADERJIT_FUZZ_REGRESSIONS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*.c)
 foreach(File ${SHADERJIT_FUZZ_REGRESSIONS})

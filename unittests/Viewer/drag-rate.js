@@ -18,6 +18,11 @@ function option(name, fallback) {
   return k >= 0 ? process.argv[k + 1] : fallback;
 }
 
+function median(v) {
+  const s = [...v].sort((a, b) => a - b);
+  return s.length ? s[s.length >> 1] : NaN;
+}
+
 (async () => {
   const width = Number(option('width', 1920)), height = Number(option('height', 1080));
   const seconds = Number(option('seconds', 5));
@@ -43,40 +48,32 @@ function option(name, fallback) {
     await page.mouse.move(mid + 2, y);
     await waitForReader(page, [param]);
 
-    const start = await page.evaluate(() => ({ frames: window.viewer.frames }));
-    const samples = [];
-    const onFrame = () => page.evaluate(() => {
-      const h = window.viewer.header;
-      const t = window.viewer.timing;
-      return { serverMs: h.serverMs, shadeMs: h.shadeMs, specialized: h.specialized,
-               fetchMs: t.fetchMs, drawMs: t.drawMs };
-    });
+    const before = await page.evaluate(() => window.viewer.history.length);
     const t0 = Date.now();
     let moves = 0;
     while (Date.now() - t0 < seconds * 1000) {
+      // Back and forth across 60% of the slider every 2 seconds.
       const t = (Date.now() - t0) / 1000;
-      await page.mouse.move(mid + amp * Math.sin(t * 2 * Math.PI / 2), y);
+      await page.mouse.move(mid + amp * Math.sin(t * Math.PI), y);
       moves++;
-      if (moves % 25 === 0)
-        samples.push(await onFrame());
     }
     const elapsed = (Date.now() - t0) / 1000;
+    const frames = (await page.evaluate((n) => window.viewer.history.slice(n), before));
     await page.mouse.up();
     await page.evaluate(() => window.viewer.idle());
-    const end = await page.evaluate(() => ({ frames: window.viewer.frames,
-                                             trip: document.getElementById('st-trip').textContent }));
-    const frames = end.frames - start.frames;
-    const avg = (k) => samples.reduce((a, s) => a + s[k], 0) / Math.max(1, samples.length);
     const h = await page.evaluate(() => window.viewer.header);
+    const m = (k) => median(frames.map((f) => f[k])).toFixed(1);
+    const deltas = frames.filter((f) => f.format === 'rgb8-delta').length;
     console.log(`${width}x${height}, dragging ${param} of the floor (${h.pixels} pixels, ` +
                 `${h.bytesPerPixel} cache bytes/pixel):`);
-    console.log(`  ${frames} updates in ${elapsed.toFixed(2)} s = ` +
-                `${(frames / elapsed).toFixed(1)} updates/s (${moves} mouse moves)`);
-    console.log(`  reader ${avg('shadeMs').toFixed(1)} ms, server ${avg('serverMs').toFixed(1)} ms ` +
-                `per update (mean of ${samples.length} samples); last round trip ${end.trip}`);
-    console.log(`  page: fetch ${avg('fetchMs').toFixed(1)} ms (request to ArrayBuffer), ` +
-                `putImageData and stats ${avg('drawMs').toFixed(1)} ms`);
-    console.log(`  all sampled frames from the reader: ${samples.every((s) => s.specialized)}`);
+    console.log(`  ${frames.length} updates in ${elapsed.toFixed(2)} s = ` +
+                `${(frames.length / elapsed).toFixed(1)} updates/s (${moves} mouse moves)`);
+    console.log(`  median per update: reader ${m('shadeMs')} ms, Session::setValue ${m('sessionMs')} ms, ` +
+                `server ${m('serverMs')} ms, request to ArrayBuffer ${m('fetchMs')} ms, ` +
+                `drawing ${m('drawMs')} ms, ${(median(frames.map((f) => f.bytes)) / 1e6).toFixed(2)} MB`);
+    console.log(`  ${deltas} of ${frames.length} frames were deltas (median ` +
+                `${(100 * median(frames.map((f) => f.changed / f.count))).toFixed(0)}% of the pixels changed); ` +
+                `all from the reader: ${frames.every((f) => f.specialized)}`);
     if (shot) {
       await page.screenshot({ path: shot });
       console.log('  wrote ' + shot);

@@ -28,6 +28,7 @@
     error: null,
     seq: 0,             // the last object frame applied (deltas build on it)
     formats: {},        // frames applied, by format
+    history: [],        // the last updates' timings (for drag-rate.js)
   };
   window.viewer = viewer;
 
@@ -317,6 +318,16 @@
     const f = parseFrame(buf);
     applyFrame(f, true);
     viewer.timing = {fetchMs: t1 - t0, drawMs: performance.now() - t1};
+    const h = f.header;
+    if (h.count) {
+      viewer.history.push({fetchMs: t1 - t0, drawMs: viewer.timing.drawMs,
+                           serverMs: h.serverMs, sessionMs: h.sessionMs,
+                           shadeMs: h.shadeMs, changed: h.changed, count: h.count,
+                           format: h.format, bytes: buf.byteLength,
+                           specialized: h.specialized});
+      if (viewer.history.length > 1000)
+        viewer.history.shift();
+    }
     onHeader(f.header, performance.now() - t0);
   }
 
