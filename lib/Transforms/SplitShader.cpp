@@ -100,12 +100,14 @@ void cloneWithPlanes(Function &F, const Twine &Name, Clone &C) {
 /// The address of pixel %pixel in plane Plane.
 Value *planeAddress(IRBuilder<> &B, Clone &C, unsigned Plane, Type *ElemTy) {
   Type *Ptr = PointerType::getUnqual(B.getContext());
-  LoadInst *Base =
+  // No !invariant.load: the kernel fills the plane table in its own entry
+  // block, and a load marked invariant may be hoisted above those stores
+  // (when two plane loads merged into one through a select of their
+  // addresses, SROA could no longer promote the table, and the reader read
+  // it before it was written).
+  Value *Base =
       B.CreateLoad(Ptr, B.CreateConstInBoundsGEP1_64(Ptr, C.planes(), Plane),
                    "plane" + Twine(Plane));
-  // The plane table does not change during a kernel run.
-  Base->setMetadata(LLVMContext::MD_invariant_load,
-                    MDNode::get(B.getContext(), {}));
   return B.CreateInBoundsGEP(ElemTy, Base, C.pixel());
 }
 

@@ -30,10 +30,7 @@ set_tests_properties(FuzzSelfTest PROPERTIES
 # fixed; remove a name when its fix lands, so that the test guards it.
 #   ctest -L fuzz-regression
 #   shaderjit-fuzz --replay unittests/Fuzz/regressions --no-isolate
-set(SHADERJIT_FUZZ_OPEN_REGRESSIONS
-  002-reader-segv-loop-exit-phi
-  003-reader-segv-plane-select
-  004-reader-segv-component-store)
+set(SHADERJIT_FUZZ_OPEN_REGRESSIONS)
 file(GLOB SHADERJIT_FUZZ_REGRESSIONS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*.c)
 foreach(File ${SHADERJIT_FUZZ_REGRESSIONS})

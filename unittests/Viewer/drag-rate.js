@@ -7,7 +7,8 @@
 //   SHADERJIT_TOOL=build/tools/shaderjit/shaderjit \
 //   NODE_PATH=build/unittests/Viewer/npm/node_modules \
 //   node unittests/Viewer/drag-rate.js [--width 1920 --height 1080]
-//        [--seconds 5] [--param amplitude] [--screenshot docs/viewer.png]
+//        [--seconds 5] [--param amplitude] [--viewport 1600x1000]
+//        [--screenshot docs/viewer.png]
 'use strict';
 
 const { startServer } = require('./lib.js');
@@ -29,7 +30,8 @@ function median(v) {
   const param = option('param', 'amplitude');
   const shot = option('screenshot', null);
   const server = await startServer(['--width', String(width), '--height', String(height)]);
-  const browser = await launch({ width: 1600, height: 1000 });
+  const [vw, vh] = option('viewport', '1600x1000').split('x').map(Number);
+  const browser = await launch({ width: vw, height: vh });
   const { page } = browser;
   try {
     await page.goto(server.url + '/');

@@ -413,8 +413,8 @@
     $('object-name').textContent = o.name;
     if (o.shaderId)
       $('shader-select').value = o.shaderId;
-    $('object-shader').textContent = 'shader ' + o.shader + ' (function ' + o.function +
-                                     '), ' + o.params.length + ' control parameters';
+    $('object-shader').textContent = 'shader ' + o.shader + ', function ' + o.function +
+                                     ', ' + o.params.length + ' control parameters';
     o.params.forEach((p, i) => {
       const row = document.createElement('div');
       row.className = 'param';
