@@ -464,7 +464,8 @@ Json evaluateTargets(const Json &Results) {
     T.push_back(target(std::string("ratios below 1.0 (") + ModeNames[Mode] +
                            " mode, every resolution)",
                        "none", Below,
-                       std::to_string(Below) + " (lowest " + ratio(Lowest) +
+                       std::to_string(Below) + " (lowest " +
+                           fmt("%.3f", Lowest) +
                            "x: " + Where + "; " +
                            std::to_string(BelowUnspecialized) +
                            " of them with the original as the reader)",
