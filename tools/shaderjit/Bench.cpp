@@ -638,6 +638,13 @@ std::string markdown(const Json &Results) {
       << " | " << S["runs"].get<size_t>() << " |\n";
   }
 
+  O << "\nFrom disk: " << Lat["disk_hits"].get<unsigned>() << " disk hits and "
+    << Lat["disk_compiles"].get<unsigned>() << " compiles in "
+    << Lat["disk_ms"]["runs"].get<size_t>()
+    << " new engines; the last one's loader and reader, run on the floor at "
+       "320x243, "
+    << (Lat["disk_verified"].get<bool>() ? "match" : "**do not match**")
+    << " the original bit for bit.\n";
   O << "\n## Targets\n\n";
   unsigned Met = 0, Total = 0;
   for (const Json &T : Results["targets"]) {
@@ -894,7 +901,8 @@ int runBench(const BenchOptions &O) {
   if (!mkdtemp(TempTemplate.data()))
     return fail({Diagnostic::error(TempTemplate, "cannot create a temporary "
                                                  "folder")});
-  unsigned DiskHits = 0;
+  unsigned DiskHits = 0, DiskCompiles = 0;
+  bool DiskVerified = false;
   {
     EngineOptions WithDisk;
     WithDisk.CacheDir = TempTemplate;
@@ -912,6 +920,22 @@ int runBench(const BenchOptions &O) {
       if (!S)
         return fail(S.diagnostics());
       DiskHits += Reader.stats().DiskHits;
+      DiskCompiles += Reader.stats().Compiles;
+      // The linked kernels must work: loader and reader loaded from disk
+      // against the original, on the floor at the paper's size.
+      if (R == DiskReps - 1) {
+        PixelSpan Span = gatherPixels(*G0, uint32_t(FloorIndex + 1));
+        std::vector<double> Loaded = Shaders[0].Values, Moved = Loaded;
+        int K = LatencyShader.findParam(LatencyParam);
+        Moved[K] = movedValue(LatencyShader.params()[K], Loaded[K]);
+        const ObjectGeometry &Geo = G0->Objects[FloorIndex];
+        CacheBuffer Cache = (*S)->allocateCache(Span.size());
+        ColourPlanes Want, Got;
+        (*S)->runLoader(Span, makeUniforms(Geo, Loaded), Cache);
+        (*S)->runReader(Span, makeUniforms(Geo, Moved), Cache, Got);
+        Shaders[0].Original[0]->run(Span, makeUniforms(Geo, Moved), Want);
+        DiskVerified = samePlanes(Want, Got);
+      }
     }
   }
   std::filesystem::remove_all(TempTemplate, EC);
@@ -952,7 +976,9 @@ int runBench(const BenchOptions &O) {
                         {"cold_ms", toJson(summarize(Cold))},
                         {"warm_memory_ms", toJson(summarize(Warm))},
                         {"disk_ms", toJson(summarize(Disk))},
-                        {"disk_hits", DiskHits}};
+                        {"disk_hits", DiskHits},
+                        {"disk_compiles", DiskCompiles},
+                        {"disk_verified", DiskVerified}};
   Results["targets"] = evaluateTargets(Results);
   Results["seconds"] = msSince(Start) / 1e3;
 
@@ -1001,7 +1027,9 @@ int runBench(const BenchOptions &O) {
          msSince(Start) / 1e3);
   if (Unverified)
     printf("%u rows DID NOT VERIFY against the original shader\n", Unverified);
-  return Unverified ? 1 : 0;
+  if (!DiskVerified)
+    printf("the specialization loaded from disk DID NOT VERIFY\n");
+  return Unverified || !DiskVerified ? 1 : 0;
 }
 
 } // namespace tool

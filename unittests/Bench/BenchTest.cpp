@@ -135,6 +135,8 @@ TEST(BenchTest, QuickRunReportsEveryColumnForEveryParameter) {
   for (const char *K : {"cold_ms", "warm_memory_ms", "disk_ms"})
     expectStats(R["latency"][K], std::string("latency.") + K);
   EXPECT_GE(R["latency"]["disk_hits"].get<int>(), 1);
+  EXPECT_EQ(R["latency"]["disk_compiles"].get<int>(), 0);
+  EXPECT_TRUE(R["latency"]["disk_verified"].get<bool>());
   EXPECT_GT(R["bandwidth"]["floor_gbs"].get<double>(), 0);
   ASSERT_TRUE(R["targets"].is_array());
   EXPECT_FALSE(R["targets"].empty());
