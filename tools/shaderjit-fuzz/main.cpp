@@ -151,6 +151,7 @@ struct Options {
   unsigned Progress = 0;
   std::vector<std::string> Replay;
   std::string WorkerState; ///< set in a worker process
+  std::string Resume;      ///< a state file to continue from
 };
 
 /// Counters of a run; a worker keeps them in its state file so that they
@@ -761,6 +762,18 @@ int runSupervised(const Options &O, const std::vector<std::string> &Args) {
   std::filesystem::remove(State, EC);
   Stats St;
   St.Next = O.Seed;
+  if (!O.Resume.empty()) {
+    bool Ok;
+    std::string Text = readFile(O.Resume, Ok);
+    if (!Ok || !St.parse(Text)) {
+      std::cerr << "shaderjit-fuzz: cannot read the state " << O.Resume
+                << "\n";
+      return 2;
+    }
+    St.Done = false;
+    std::cout << "resuming at seed " << St.Next << " after " << St.Shaders
+              << " shaders" << std::endl;
+  }
   writeFile(State, St.serialize());
   for (;;) {
     std::vector<std::string> WArgs = Args;
@@ -917,6 +930,9 @@ int main(int Argc, char **Argv) {
                  "instead of fuzzing");
   App.add_option("--worker", O.WorkerState, "(internal) run as a worker")
       ->group("");
+  App.add_option("--resume", O.Resume,
+                 "Continue an interrupted run from its state file "
+                 "(DIR/.state-PID), with the same --seed and --count");
   App.add_flag("--self-test", InjectFault,
                "Test the tester: corrupt the reader's output of every shader "
                "that calls noise, so that each such shader fails and is "

@@ -7,7 +7,8 @@
 /// shades the floor's pixels too, with the largest Phong object's values):
 ///
 ///  1. Measure the machine's copy bandwidth (memcpy of a 256 MiB buffer, on
-///     one thread and on every hardware thread at once; read + write bytes).
+///     one thread and on every hardware thread at once; read + write bytes),
+///     again after each resolution; the floors use the best median.
 ///  2. Compile every specialization with a fresh Engine whose disk cache is
 ///     off (cold compiles), in exact and in fast mode, keeping the phase
 ///     timings; the front end's timings come from Shader::timings().
@@ -145,45 +146,47 @@ constexpr double DiskTargetMs = 5;         // new engine, from disk
 
 /// Output bytes per pixel: three float colour planes.
 constexpr unsigned OutputBytes = 12;
+constexpr size_t BandwidthBytes = size_t(256) << 20;
 
+/// One measurement of the copy bandwidth.
 struct Bandwidth {
+  std::string When;
   Stats OneThreadSeconds, AllThreadsSeconds;
   double OneThreadGBs = 0, AllThreadsGBs = 0;
   unsigned Threads = 1;
   size_t Bytes = 0;
-  /// The larger of the two, in bytes per second: the floor's denominator.
-  double BytesPerSecond = 0;
 };
 
 /// Copy bandwidth: memcpy of a Bytes-sized buffer into another, counted as
-/// 2 x Bytes of traffic (read + write), median of Reps copies, on one thread
-/// and with every hardware thread copying its own slice at once.
-Bandwidth measureBandwidth(size_t Bytes, int Reps) {
+/// 2 x Bytes of traffic (read + write), median of Reps copies after a
+/// warm-up; on one thread, and with every hardware thread copying a buffer
+/// of its own at once (so each copy has the same size, and glibc picks the
+/// same copy strategy for both).
+Bandwidth measureBandwidth(std::string When, size_t Bytes, int Reps) {
   Bandwidth B;
+  B.When = std::move(When);
   B.Bytes = Bytes;
   B.Threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<char> Src(Bytes), Dst(Bytes);
-  // Fault every page in before timing.
-  std::memset(Src.data(), 1, Bytes);
-  std::memset(Dst.data(), 2, Bytes);
+  std::vector<std::vector<char>> Src(B.Threads), Dst(B.Threads);
+  for (unsigned T = 0; T < B.Threads; ++T) {
+    // Fault every page in before timing.
+    Src[T].assign(Bytes, 1);
+    Dst[T].assign(Bytes, 2);
+  }
   std::vector<double> One, All;
   for (int R = 0; R <= Reps; ++R) {
     auto T0 = Clock::now();
-    std::memcpy(Dst.data(), Src.data(), Bytes);
+    std::memcpy(Dst[0].data(), Src[0].data(), Bytes);
     double S = msSince(T0) / 1e3;
     if (R)
-      One.push_back(S); // the first copy is a warm-up
+      One.push_back(S);
   }
-  size_t Slice = (Bytes / B.Threads + 63) / 64 * 64;
   for (int R = 0; R <= Reps; ++R) {
     std::vector<std::thread> Pool;
     auto T0 = Clock::now();
     for (unsigned T = 0; T < B.Threads; ++T)
-      Pool.emplace_back([&, T] {
-        size_t Begin = std::min(Bytes, T * Slice);
-        size_t End = std::min(Bytes, Begin + Slice);
-        std::memcpy(Dst.data() + Begin, Src.data() + Begin, End - Begin);
-      });
+      Pool.emplace_back(
+          [&, T] { std::memcpy(Dst[T].data(), Src[T].data(), Bytes); });
     for (std::thread &Th : Pool)
       Th.join();
     double S = msSince(T0) / 1e3;
@@ -193,9 +196,41 @@ Bandwidth measureBandwidth(size_t Bytes, int Reps) {
   B.OneThreadSeconds = summarize(One);
   B.AllThreadsSeconds = summarize(All);
   B.OneThreadGBs = 2.0 * Bytes / B.OneThreadSeconds.Median / 1e9;
-  B.AllThreadsGBs = 2.0 * Bytes / B.AllThreadsSeconds.Median / 1e9;
-  B.BytesPerSecond = std::max(B.OneThreadGBs, B.AllThreadsGBs) * 1e9;
+  B.AllThreadsGBs =
+      2.0 * Bytes * B.Threads / B.AllThreadsSeconds.Median / 1e9;
   return B;
+}
+
+Json toJson(const Bandwidth &B) {
+  return Json{{"when", B.When},
+              {"one_thread_s", toJson(B.OneThreadSeconds)},
+              {"all_threads_s", toJson(B.AllThreadsSeconds)},
+              {"one_thread_gbs", B.OneThreadGBs},
+              {"all_threads_gbs", B.AllThreadsGBs}};
+}
+
+/// Fills each row's floor: pixels x (cache bytes + G-buffer input bytes +
+/// output bytes) at BytesPerSecond, and the reader's median and fastest
+/// time over it.
+void addFloors(Json &Resolutions, double BytesPerSecond) {
+  for (Json &Res : Resolutions)
+    for (Json &Sh : Res["shaders"])
+      for (Json &R : Sh["rows"])
+        for (const char *Mode : {"exact", "fast"}) {
+          Json &M = R[Mode];
+          double FloorMs =
+              Res["pixels"].get<double>() *
+              (M["bytes_per_pixel"].get<double>() +
+               M["reader_input_bytes"].get<double>() + OutputBytes) /
+              BytesPerSecond * 1e3;
+          M["floor_ms"] = FloorMs;
+          M["reader_over_floor"] =
+              M["reader_ms"]["median"].get<double>() / FloorMs;
+          // The fastest run: what the kernel attains when the machine
+          // lets it.
+          M["reader_min_over_floor"] =
+              M["reader_ms"]["min"].get<double>() / FloorMs;
+        }
 }
 
 /// The slider position the reader shades at: three quarters along the
@@ -260,7 +295,7 @@ const char *ModeNames[2] = {"exact", "fast"};
 /// Times and checks one (shader, parameter, mode) on a span.
 Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
               const PixelSpan &Span, const ObjectGeometry &Geometry,
-              int Runs, double BytesPerSecond, ColourPlanes *ExactOriginal) {
+              int Runs, ColourPlanes *ExactOriginal) {
   const ParamInfo &P = BS.Program->params()[ParamIndex];
   const Specialization &Spec = *BS.Specs[Mode][ParamIndex];
   const OriginalKernel &Orig = *BS.Original[Mode];
@@ -309,9 +344,6 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   Verified &= samePlanes(OrigOut, ReadOut);
 
   Stats SO = summarize(TOrig), SL = summarize(TLoad), SR = summarize(TRead);
-  double FloorMs = double(Span.size()) *
-                   (Info.BytesPerPixel + Info.ReaderInputBytes + OutputBytes) /
-                   BytesPerSecond * 1e3;
   Json J;
   J["original_ms"] = toJson(SO);
   J["loader_ms"] = toJson(SL);
@@ -320,10 +352,6 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   J["loader_over_original"] = SO.Median > 0 ? SL.Median / SO.Median : 0.0;
   J["bytes_per_pixel"] = Info.BytesPerPixel;
   J["reader_input_bytes"] = Info.ReaderInputBytes;
-  J["floor_ms"] = FloorMs;
-  J["reader_over_floor"] = FloorMs > 0 ? SR.Median / FloorMs : 0.0;
-  // The fastest run: what the kernel attains when the machine lets it.
-  J["reader_min_over_floor"] = FloorMs > 0 ? SR.Min / FloorMs : 0.0;
   J["unspecialized"] = Info.Unspecialized;
   J["reader_is_original"] = Info.ReaderIsOriginal;
   if (Info.Unspecialized || Info.ReaderIsOriginal)
@@ -525,15 +553,18 @@ std::string markdown(const Json &Results) {
     << " runs after a warm-up; the ratio is user shader / cache reader "
        "(medians of the same run).\n\n";
   const Json &BW = Results["bandwidth"];
-  O << "Copy bandwidth: " << fmt("%.1f", BW["one_thread_gbs"].get<double>())
-    << " GB/s on one thread, "
-    << fmt("%.1f", BW["all_threads_gbs"].get<double>()) << " GB/s on "
-    << BW["threads"].get<unsigned>()
-    << " threads (memcpy of a 256 MiB buffer, 2 x 256 MiB read + write "
-       "bytes, median of "
-    << BW["one_thread_s"]["runs"].get<size_t>()
-    << "); the reader's floor is pixels x (cache bytes + G-buffer input bytes "
-       "+ 12 output bytes) / the larger of the two.\n\n";
+  O << "Copy bandwidth (memcpy of a 256 MiB buffer, 2 x 256 MiB read + write "
+       "bytes per copy, median of "
+    << BW["batches"][0]["one_thread_s"]["runs"].get<size_t>()
+    << " copies; GB/s on one thread / on " << BW["threads"].get<unsigned>()
+    << " threads each copying its own buffer):";
+  for (const Json &B : BW["batches"])
+    O << " " << B["when"].get<std::string>() << " "
+      << fmt("%.1f", B["one_thread_gbs"].get<double>()) << " / "
+      << fmt("%.1f", B["all_threads_gbs"].get<double>()) << ";";
+  O << " the reader's floor is pixels x (cache bytes + G-buffer input bytes "
+       "+ 12 output bytes) / the best of these, "
+    << fmt("%.1f", BW["floor_gbs"].get<double>()) << " GB/s.\n\n";
 
   for (const Json &Res : Results["resolutions"]) {
     for (const Json &Sh : Res["shaders"]) {
@@ -757,11 +788,20 @@ int runBench(const BenchOptions &O) {
   Shaders[1].ValuesFrom = "floor";
 
   printf("shaderjit bench: %s\n", Command.c_str());
-  printf("measuring copy bandwidth...\n");
-  fflush(stdout);
-  Bandwidth BW = measureBandwidth(size_t(256) << 20, O.Quick ? 3 : 11);
-  printf("  %.1f GB/s on one thread, %.1f GB/s on %u threads\n",
-         BW.OneThreadGBs, BW.AllThreadsGBs, BW.Threads);
+  // The bandwidth is measured before and after each resolution's block; the
+  // floor uses the best median seen, so that load from other processes
+  // during one measurement does not lower the floor.
+  std::vector<Bandwidth> Bandwidths;
+  auto MeasureBandwidth = [&](std::string When) {
+    printf("copy bandwidth (%s): ", When.c_str());
+    fflush(stdout);
+    Bandwidths.push_back(measureBandwidth(When, BandwidthBytes,
+                                          O.Quick ? 3 : 11));
+    const Bandwidth &B = Bandwidths.back();
+    printf("%.1f GB/s on one thread, %.1f GB/s on %u threads\n",
+           B.OneThreadGBs, B.AllThreadsGBs, B.Threads);
+  };
+  MeasureBandwidth("start");
 
   // Cold compiles: one engine without a disk cache, each key compiled once.
   printf("compiling %zu + %zu specializations, exact and fast...\n",
@@ -849,17 +889,16 @@ int runBench(const BenchOptions &O) {
         ColourPlanes ExactOriginal;
         for (int Mode = 0; Mode < 2; ++Mode)
           Row[ModeNames[Mode]] = benchRow(BS, K, Mode, Span, Geometry, O.Runs,
-                                          BW.BytesPerSecond, &ExactOriginal);
+                                          &ExactOriginal);
         const Json &Ex = Row["exact"];
         printf("  %-8s %-10s orig %9s  loader %9s  reader %9s  %7sx  %3u B/px "
-               " floor %6sx  %s\n",
+               " %s\n",
                BS.Name.c_str(), Param.c_str(),
                ms(Ex["original_ms"]["median"].get<double>()).c_str(),
                ms(Ex["loader_ms"]["median"].get<double>()).c_str(),
                ms(Ex["reader_ms"]["median"].get<double>()).c_str(),
                ratio(Ex["ratio"].get<double>()).c_str(),
                Ex["bytes_per_pixel"].get<unsigned>(),
-               ratio(Ex["reader_over_floor"].get<double>()).c_str(),
                Ex["verified"].get<bool>() ? "verified" : "NOT VERIFIED");
         fflush(stdout);
         Rows.push_back(std::move(Row));
@@ -869,6 +908,7 @@ int runBench(const BenchOptions &O) {
     }
     Res["shaders"] = std::move(ShaderResults);
     Resolutions.push_back(std::move(Res));
+    MeasureBandwidth("after " + std::to_string(W) + "x" + std::to_string(H));
   }
 
   // Latency of one Phong parameter, the paper's running example.
@@ -949,18 +989,24 @@ int runBench(const BenchOptions &O) {
                         {"load_average_end", loadAverage()}};
   Results["runs"] = O.Runs;
   Results["quick"] = O.Quick;
+  double FloorGBs = 0;
+  Json Batches = Json::array();
+  for (const Bandwidth &B : Bandwidths) {
+    FloorGBs = std::max({FloorGBs, B.OneThreadGBs, B.AllThreadsGBs});
+    Batches.push_back(toJson(B));
+  }
+  addFloors(Resolutions, FloorGBs * 1e9);
   Results["bandwidth"] = {
-      {"buffer_bytes", BW.Bytes},
-      {"method", "memcpy of a 256 MiB buffer into another, 2 x 256 MiB "
-                 "(read + write) per copy, median; on one thread and on "
-                 "every hardware thread at once (a slice each); the floor "
-                 "uses the larger"},
-      {"threads", BW.Threads},
-      {"one_thread_s", toJson(BW.OneThreadSeconds)},
-      {"all_threads_s", toJson(BW.AllThreadsSeconds)},
-      {"one_thread_gbs", BW.OneThreadGBs},
-      {"all_threads_gbs", BW.AllThreadsGBs},
-      {"floor_gbs", BW.BytesPerSecond / 1e9}};
+      {"buffer_bytes", BandwidthBytes},
+      {"threads", Bandwidths.front().Threads},
+      {"method",
+       "memcpy of a 256 MiB buffer into another, counted as 2 x 256 MiB "
+       "(read + write) per copy; median of the copies of a batch after a "
+       "warm-up copy; on one thread, and on every hardware thread at once "
+       "(each copying a 256 MiB buffer of its own); a batch before and "
+       "after each resolution; the floor uses the largest median"},
+      {"batches", std::move(Batches)},
+      {"floor_gbs", FloorGBs}};
   Results["paper"] = {
       {"citation", "B. Guenter, T. B. Knoblock, E. Ruf, \"Specializing "
                    "Shaders\", SIGGRAPH 95, section 4.1, Table 1 and "
