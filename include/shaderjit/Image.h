@@ -12,6 +12,8 @@
 #include "shaderjit/Diagnostic.h"
 #include "shaderjit/GBuffer.h"
 
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,37 @@ struct Image {
 
   Image() = default;
   Image(int W, int H) : Width(W), Height(H), RGB(size_t(W) * H * 3, 0.0f) {}
+};
+
+/// The 8-bit sRGB code of a linear value, as writeImage writes a PNG: NaN and
+/// values up to 0 give 0, values from 1 up give 255, the sRGB curve between,
+/// rounded to nearest.
+uint8_t encodeSRGB(float Linear);
+
+/// encodeSRGB through a table (256 KiB, built once on first use), for
+/// encoding whole frames: the same code for every float, without the pow.
+class SRGBEncoder {
+public:
+  static const SRGBEncoder &get();
+
+  uint8_t operator()(float Linear) const {
+    uint32_t U;
+    std::memcpy(&U, &Linear, 4);
+    return code(U);
+  }
+
+private:
+  SRGBEncoder();
+  uint8_t code(uint32_t Bits) const;
+
+  struct Bucket {
+    /// The low 16 bits of the first float with code Base + 1; 0x10000,
+    /// which none has, in a bucket of one code.
+    uint32_t Threshold = 0x10000;
+    uint8_t Base = 0;
+    bool Exact = false; ///< the table cannot say: call encodeSRGB
+  };
+  std::vector<Bucket> Buckets;
 };
 
 /// Writes by extension: .png (8-bit sRGB), .exr (float), anything else OIIO

@@ -5,7 +5,8 @@ shaderjit_component(shaderjitRender
   DefaultScene.cpp
   Obj.cpp
   GeometricRenderer.cpp
-  ImageIO.cpp)
+  ImageIO.cpp
+  SRGB.cpp)
 target_link_libraries(shaderjitRender
   PUBLIC embree TBB::tbb
   PRIVATE shaderjit_oiio nlohmann_json::nlohmann_json)

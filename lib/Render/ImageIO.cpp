@@ -63,15 +63,6 @@ std::string oiioError(const std::string &Specific) {
   return E.empty() ? "unknown OpenImageIO error" : E;
 }
 
-uint8_t encodeSRGB(float V) {
-  if (!(V > 0))
-    return 0;
-  if (V >= 1)
-    return 255;
-  double E = V <= 0.0031308 ? 12.92 * V : 1.055 * std::pow(V, 1 / 2.4) - 0.055;
-  return uint8_t(std::lround(E * 255));
-}
-
 float decodeSRGB(float E) {
   return E <= 0.04045f ? E / 12.92f
                        : float(std::pow((E + 0.055) / 1.055, 2.4));

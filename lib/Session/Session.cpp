@@ -45,6 +45,9 @@ struct Session::Impl {
   std::shared_future<Result<std::shared_ptr<const Specialization>>> Pending;
   std::shared_ptr<const Specialization> Spec;
   CacheBuffer Cache;
+  /// The selected object's colours, kept across updates so that a frame
+  /// neither allocates nor zero-fills them again.
+  ColourPlanes Colours;
   bool CacheStale = true;
   FrameStats Last;
 
@@ -127,6 +130,7 @@ Status Session::selectObject(size_t Index) {
     P->Pending.wait();
   P->Selected = Index;
   P->Span = gatherPixels(P->G, uint32_t(Index + 1));
+  P->Colours = ColourPlanes();
   P->Params.clear();
   P->Pending = {};
   P->Spec.reset();
@@ -215,7 +219,7 @@ Status Session::Impl::shadeSelected() {
   std::vector<double> U = makeUniforms(G.Objects[Selected], O.Params);
   FrameStats F;
   F.Pixels = Span.size();
-  ColourPlanes C;
+  ColourPlanes &C = Colours;
   if (Spec) {
     F.Specialized = true;
     F.BytesPerPixel = Spec->info().BytesPerPixel;

@@ -19,8 +19,8 @@
 ///     header length, a JSON header (rectangle, stats) and the RGBA8 pixels
 ///     of the changed object's bounding rectangle. Pixels are the linear
 ///     image encoded to 8-bit sRGB exactly as writeImage encodes a PNG
-///     (encodeSRGB of lib/Render/ImageIO.cpp, replicated here through an
-///     exact table), so the page shows what `shaderjit render` writes.
+///     (SRGBEncoder, the table form of encodeSRGB), so the page shows what
+///     `shaderjit render` writes.
 ///  3. Safety: only the embedded files are served; shader files are
 ///     confined to one folder (plain names, no `..`, no absolute paths, no
 ///     symlink escaping it); bodies are capped; every malformed request
@@ -80,120 +80,35 @@ double msSince(Clock::time_point T0) {
 // 8-bit sRGB, exactly as writeImage writes a PNG
 //===----------------------------------------------------------------------===//
 
-/// writeImage's transfer curve: lib/Render/ImageIO.cpp's encodeSRGB, copied
-/// expression for expression (the viewer test compares the page's pixels
-/// with `shaderjit render`'s PNG).
-uint8_t referenceSRGB(float V) {
-  if (!(V > 0))
-    return 0;
-  if (V >= 1)
-    return 255;
-  double E = V <= 0.0031308 ? 12.92 * V : 1.055 * std::pow(V, 1 / 2.4) - 0.055;
-  return uint8_t(std::lround(E * 255));
+/// Encodes the pixels Indices[Begin, End) of Img as RGB (3 bytes each) at
+/// Out + 3 * Begin.
+void encodeRGB(const Image &Img, const std::vector<uint32_t> &Indices,
+               size_t Begin, size_t End, uint8_t *Out) {
+  const SRGBEncoder &Enc = SRGBEncoder::get();
+  for (size_t K = Begin; K != End; ++K) {
+    const float *Px = &Img.RGB[size_t(Indices[K]) * 3];
+    uint8_t *O = Out + K * 3;
+    O[0] = Enc(Px[0]);
+    O[1] = Enc(Px[1]);
+    O[2] = Enc(Px[2]);
+  }
 }
 
-/// referenceSRGB without the pow: floats are cut into 65536 buckets by
-/// their upper 16 bits (in (0, 1), 128 mantissa steps of one binade each,
-/// finer than the distance between two codes anywhere on the curve), and
-/// each bucket holds its first code and where in the bucket the first float
-/// with the next one is. The thresholds are found by bisection on referenceSRGB
-/// itself, so the table agrees with it exactly wherever the curve is
-/// monotonic; a bucket where it is not (or that spans two steps) calls
-/// referenceSRGB. Negative floats and NaNs have code 0, and 1 up to +inf
-/// 255, as in referenceSRGB.
-class SRGBEncoder {
-public:
-  SRGBEncoder() : Buckets(1 << 16) {
-    for (uint32_t B = 0; B < (1u << 16); ++B) {
-      uint32_t First = B << 16, Last = First | 0xFFFF;
-      uint8_t Lo = refBits(First), Hi = refBits(Last);
-      Bucket &E = Buckets[B];
-      E.Base = Lo;
-      if (Hi == Lo)
-        continue;
-      // Only the bucket of +inf holds two runs that are not one step apart
-      // (+inf, then NaNs), and a few near 0 may; those take the slow path.
-      if (Hi != Lo + 1) {
-        E.Exact = true;
-        continue;
-      }
-      uint32_t L = First, H = Last; // refBits(L) == Lo, refBits(H) == Hi
-      while (H - L > 1) {
-        uint32_t M = L + (H - L) / 2;
-        uint8_t C = refBits(M);
-        if (C != Lo && C != Hi) {
-          E.Exact = true;
-          break;
-        }
-        (C == Hi ? H : L) = M;
-      }
-      E.Threshold = H & 0xFFFF;
-    }
-    // A sampled cross-check: any disagreement (a non-monotonic bucket)
-    // sends that bucket to referenceSRGB.
-    for (uint64_t U = 0; U < (1ull << 32); U += 7919) {
-      uint32_t Bits = uint32_t(U);
-      if (code(Bits) != refBits(Bits))
-        Buckets[Bits >> 16].Exact = true;
-    }
-  }
-
-  uint8_t operator()(float V) const {
-    uint32_t U;
-    std::memcpy(&U, &V, 4);
-    return code(U);
-  }
-
-  /// Encodes the pixels Indices[Begin, End) of Img as RGB (3 bytes each) at
-  /// Out + 3 * Begin.
-  void encodeRGB(const Image &Img, const std::vector<uint32_t> &Indices,
-                 size_t Begin, size_t End, uint8_t *Out) const {
-    for (size_t K = Begin; K != End; ++K) {
-      const float *Px = &Img.RGB[size_t(Indices[K]) * 3];
-      uint8_t *O = Out + K * 3;
-      O[0] = (*this)(Px[0]);
-      O[1] = (*this)(Px[1]);
-      O[2] = (*this)(Px[2]);
-    }
-  }
-  /// Encodes the whole image as opaque RGBA (4 bytes a pixel).
-  void encodeRGBA(const Image &Img, char *Out) const {
-    size_t N = size_t(Img.Width) * Img.Height;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 32768),
-                      [&](const tbb::blocked_range<size_t> &R) {
-                        for (size_t K = R.begin(); K != R.end(); ++K) {
-                          const float *Px = &Img.RGB[K * 3];
-                          uint32_t P = uint32_t((*this)(Px[0])) |
-                                       uint32_t((*this)(Px[1])) << 8 |
-                                       uint32_t((*this)(Px[2])) << 16 |
-                                       0xFF000000u;
-                          std::memcpy(Out + K * 4, &P, 4); // little-endian
-                        }
-                      });
-  }
-
-private:
-  struct Bucket {
-    /// The low 16 bits of the first float with code Base + 1; 0x10000, which
-    /// none has, in a bucket of one code.
-    uint32_t Threshold = 0x10000;
-    uint8_t Base = 0;
-    bool Exact = false;
-  };
-  std::vector<Bucket> Buckets;
-
-  static uint8_t refBits(uint32_t U) {
-    float V;
-    std::memcpy(&V, &U, 4);
-    return referenceSRGB(V);
-  }
-  uint8_t code(uint32_t U) const {
-    const Bucket &E = Buckets[U >> 16];
-    if (__builtin_expect(E.Exact, 0))
-      return refBits(U);
-    return uint8_t(E.Base + ((U & 0xFFFF) >= E.Threshold));
-  }
-};
+/// Encodes the whole image as opaque RGBA (4 bytes a pixel).
+void encodeRGBA(const Image &Img, char *Out) {
+  const SRGBEncoder &Enc = SRGBEncoder::get();
+  size_t N = size_t(Img.Width) * Img.Height;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 32768),
+                    [&](const tbb::blocked_range<size_t> &R) {
+                      for (size_t K = R.begin(); K != R.end(); ++K) {
+                        const float *Px = &Img.RGB[K * 3];
+                        uint32_t P = uint32_t(Enc(Px[0])) |
+                                     uint32_t(Enc(Px[1])) << 8 |
+                                     uint32_t(Enc(Px[2])) << 16 | 0xFF000000u;
+                        std::memcpy(Out + K * 4, &P, 4); // little-endian
+                      }
+                    });
+}
 
 //===----------------------------------------------------------------------===//
 // Errors and request parsing
@@ -468,7 +383,6 @@ private:
   ShaderCatalog Catalog;
   int DefaultW, DefaultH;
   size_t MaxSessions;
-  SRGBEncoder Encoder;
   Engine E; ///< declared before the sessions, so it outlives them
 
   /// The scene's reference to a shader: a shipped name, or a file that may
@@ -753,7 +667,7 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
   if (What == Pixels::Whole) {
     Count = G.pixelCount();
     Body.resize(4 + Count * 4);
-    Encoder.encodeRGBA(V.S->image(), &Body[4]);
+    encodeRGBA(V.S->image(), &Body[4]);
   } else if (What == Pixels::Object) {
     Count = V.SelPixels.size();
     std::vector<uint8_t> &Now = V.Scratch;
@@ -772,7 +686,7 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
       uint8_t *Mask = reinterpret_cast<uint8_t *>(&Body[4]);
       tbb::parallel_for(size_t(0), Chunks, [&](size_t C) {
         size_t Begin = C * Chunk, End = std::min(Count, Begin + Chunk), N = 0;
-        Encoder.encodeRGB(V.S->image(), V.SelPixels, Begin, End, Now.data());
+        encodeRGB(V.S->image(), V.SelPixels, Begin, End, Now.data());
         for (size_t K = Begin; K < End; ++K) {
           const uint8_t *A = &Now[K * 3], *B = &V.Sent[K * 3];
           if ((A[0] ^ B[0]) | (A[1] ^ B[1]) | (A[2] ^ B[2])) {
@@ -810,7 +724,7 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
       tbb::parallel_for(
           tbb::blocked_range<size_t>(0, Count, 32768),
           [&](const tbb::blocked_range<size_t> &B) {
-            Encoder.encodeRGB(V.S->image(), V.SelPixels, B.begin(), B.end(),
+            encodeRGB(V.S->image(), V.SelPixels, B.begin(), B.end(),
                               Now.data());
           });
     }

@@ -24,6 +24,13 @@ set_tests_properties(FuzzSelfTest PROPERTIES
   TIMEOUT 300
   PASS_REGULAR_EXPRESSION "failed: seed [0-9]+ {[^}]*}: mismatch, case in")
 
+# --resume continues an interrupted run (FuzzResume.cmake).
+add_test(NAME FuzzResume
+  COMMAND ${CMAKE_COMMAND} -DFUZZ=$<TARGET_FILE:shaderjit-fuzz>
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzz-resume
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/FuzzResume.cmake)
+set_tests_properties(FuzzResume PROPERTIES TIMEOUT 300)
+
 # The reduced failures the fuzzer found (regressions/NNN-name.c, the case in
 # the header), one test each: FuzzRegression.NNN-name, labelled
 # fuzz-regression. Those listed here are open bugs and stay disabled until

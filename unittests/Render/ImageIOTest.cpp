@@ -74,6 +74,38 @@ TEST(ImageIOTest, PngIsEightBitSRGB) {
   }
 }
 
+TEST(ImageIOTest, SRGBEncoderIsEncodeSRGB) {
+  const SRGBEncoder &Enc = SRGBEncoder::get();
+  auto Check = [&](uint32_t Bits) {
+    float V;
+    std::memcpy(&V, &Bits, 4);
+    ASSERT_EQ(Enc(V), encodeSRGB(V)) << std::hexfloat << V;
+  };
+  // Every bucket, each at a different offset.
+  for (uint64_t U = 0; U < (1ull << 32); U += 65537)
+    Check(uint32_t(U));
+  // Both sides of every step of the curve: the first float of each code,
+  // found by bisection on encodeSRGB, and 64 floats either side.
+  uint32_t One = 0x3F800000;
+  for (int Code = 1; Code <= 255; ++Code) {
+    uint32_t L = 0, H = One; // encodeSRGB below Code at L, not at H
+    while (H - L > 1) {
+      uint32_t M = L + (H - L) / 2;
+      float V;
+      std::memcpy(&V, &M, 4);
+      (encodeSRGB(V) >= Code ? H : L) = M;
+    }
+    for (uint32_t B = H - 64; B <= H + 64; ++B)
+      Check(B);
+  }
+  for (float V : {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), 1e-45f,
+                  -1.0f, INFINITY, -INFINITY, NAN})
+    EXPECT_EQ(Enc(V), encodeSRGB(V)) << V;
+  EXPECT_EQ(encodeSRGB(0.5f), 188);
+  EXPECT_EQ(encodeSRGB(NAN), 0);
+  EXPECT_EQ(encodeSRGB(INFINITY), 255);
+}
+
 TEST(ImageIOTest, ExrIsExactFloat) {
   TempDir T;
   Image Img = testImage();
