@@ -63,19 +63,7 @@ join:
 }
 
 TEST_F(CachingAnalysisTest, BranchConditionTheReaderNeedsIsCached) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %A = fcmp ogt double %x, 0.0
-  br i1 %A, label %then, label %join
-then:
-  %B = fmul double %p, 2.0
-  br label %join
-join:
-  %C = phi double [ %B, %then ], [ %p, %entry ]
-  ret double %C
-}
-)"));
+  ASSERT_TRUE(parse(testIR("cached-branch-condition.ll")));
   const CachingInfo &CI = caching();
   EXPECT_EQ(CI.classify(inst("A")), CacheClass::Cache);
   EXPECT_TRUE(inst("A")->getType()->isIntegerTy(1));
@@ -301,23 +289,7 @@ entry:
 }
 
 TEST_F(CachingAnalysisTest, IndependentLoopResultIsCached) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  br label %loop
-loop:
-  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
-  %acc = phi double [ %x, %entry ], [ %B, %loop ]
-  %B = fmul double %acc, %x
-  %i1 = add i32 %i, 1
-  %cmp = icmp slt i32 %i1, 4
-  br i1 %cmp, label %loop, label %exit
-exit:
-  %A = phi double [ %B, %loop ]
-  %C = fmul double %A, %p
-  ret double %C
-}
-)"));
+  ASSERT_TRUE(parse(testIR("independent-loop-lcssa-exit.ll")));
   const CachingInfo &CI = caching();
   EXPECT_EQ(CI.classify(inst("A")), CacheClass::Cache);
   EXPECT_EQ(CI.classify(inst("B")), CacheClass::Static);

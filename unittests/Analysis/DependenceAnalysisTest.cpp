@@ -116,28 +116,8 @@ join:
   EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
-// A loop whose trip count depends on %p. The use after the loop is a plain
-// (non-LCSSA) use of the accumulator.
-const char *DivergentLoopIR = R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %n = fptosi double %p to i32
-  br label %loop
-loop:
-  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
-  %acc = phi double [ %x, %entry ], [ %B, %loop ]
-  %B = fmul double %acc, %x
-  %i1 = add i32 %i, 1
-  %cmp = icmp slt i32 %i1, %n
-  br i1 %cmp, label %loop, label %exit
-exit:
-  %A = fadd double %B, 1.0
-  ret double %A
-}
-)";
-
 TEST_F(DependenceAnalysisTest, DependentTripCountMakesLoopDivergent) {
-  ASSERT_TRUE(parse(DivergentLoopIR));
+  ASSERT_TRUE(parse(testIR("divergent-loop-plain-use.ll")));
   auto &LI = fam().getResult<LoopAnalysis>(*F);
   Loop *L = LI.getLoopFor(block("loop"));
   ASSERT_TRUE(L);
@@ -164,24 +144,7 @@ TEST_F(DependenceAnalysisTest, DependentTripCountMakesLoopDivergent) {
 // computes (see SplitShaderTest.RunsLcssaDivergentLoopBitExact).
 TEST_F(DependenceAnalysisTest,
        LcssaPhiLeavingDivergentLoopIsDependent) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %n = fptosi double %p to i32
-  br label %loop
-loop:
-  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
-  %acc = phi double [ %x, %entry ], [ %B, %loop ]
-  %B = fmul double %acc, %x
-  %i1 = add i32 %i, 1
-  %cmp = icmp slt i32 %i1, %n
-  br i1 %cmp, label %loop, label %exit
-exit:
-  %A = phi double [ %B, %loop ]
-  %C = fadd double %A, 1.0
-  ret double %C
-}
-)"));
+  ASSERT_TRUE(parse(testIR("divergent-loop-lcssa-exit.ll")));
   auto &LI = fam().getResult<LoopAnalysis>(*F);
   EXPECT_TRUE(deps().isDivergent(LI.getLoopFor(block("loop"))));
   EXPECT_TRUE(isDep("A"));
@@ -237,32 +200,9 @@ exit:
 // dependent, loop divergent; before the fix: all independent, %R is cached, and the
 // loader (which jumps from %header straight to %b) caches a wrong value (see
 // SplitShaderTest.RunsBackEdgeSelectedHeaderPhiBitExact).
-const char *BackEdgeJoinIR = R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  br label %header
-header:
-  %i = phi i32 [ 0, %entry ], [ %i1, %a ], [ %i1, %b ]
-  %A = phi double [ 0.0, %entry ], [ 1.0, %a ], [ %x, %b ]
-  %i1 = add i32 %i, 1
-  %fi = sitofp i32 %i to double
-  %c = fcmp olt double %fi, %p
-  br i1 %c, label %a, label %b
-a:
-  br label %header
-b:
-  %e = icmp slt i32 %i1, 4
-  br i1 %e, label %header, label %exit
-exit:
-  %R = phi double [ %A, %b ]
-  %S = fmul double %R, %p
-  ret double %S
-}
-)";
-
 TEST_F(DependenceAnalysisTest,
        HeaderPhiSelectedByDependentBackEdges) {
-  ASSERT_TRUE(parse(BackEdgeJoinIR));
+  ASSERT_TRUE(parse(testIR("back-edge-join.ll")));
   auto &LI = fam().getResult<LoopAnalysis>(*F);
   EXPECT_TRUE(isDep("A"));
   EXPECT_TRUE(isDep("R"));
@@ -271,23 +211,7 @@ TEST_F(DependenceAnalysisTest,
 }
 
 TEST_F(DependenceAnalysisTest, IndependentLoopIsNotDivergent) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  br label %loop
-loop:
-  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
-  %acc = phi double [ %x, %entry ], [ %B, %loop ]
-  %B = fmul double %acc, %x
-  %i1 = add i32 %i, 1
-  %cmp = icmp slt i32 %i1, 4
-  br i1 %cmp, label %loop, label %exit
-exit:
-  %A = phi double [ %B, %loop ]
-  %C = fmul double %A, %p
-  ret double %C
-}
-)"));
+  ASSERT_TRUE(parse(testIR("independent-loop-lcssa-exit.ll")));
   auto &LI = fam().getResult<LoopAnalysis>(*F);
   EXPECT_FALSE(deps().isDivergent(LI.getLoopFor(block("loop"))));
   EXPECT_FALSE(deps().isControlled(block("loop")));

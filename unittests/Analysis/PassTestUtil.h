@@ -5,7 +5,8 @@
 /// parses a module from a raw string, finds `@test` and its named values, and
 /// runs shaderjit's analyses through a FunctionAnalysisManager set up as
 /// lib/Runtime/Specializer.cpp does (PassBuilder with
-/// registerShaderjitPasses, the four managers cross-registered).
+/// registerShaderjitPasses, the four managers cross-registered). IR that
+/// several tests share lives in unittests/Inputs/ (testIR).
 ///
 //===----------------------------------------------------------------------===//
 #ifndef SHADERJIT_UNITTESTS_PASSTESTUTIL_H
@@ -23,15 +24,46 @@
 #include "llvm/IR/Verifier.h"
 #include "llvm/Passes/PassBuilder.h"
 #include "llvm/Support/ErrorHandling.h"
+#include "llvm/Support/MemoryBuffer.h"
 #include "llvm/Support/SourceMgr.h"
 #include "llvm/Support/raw_ostream.h"
 
 #include "gtest/gtest.h"
 
 #include <memory>
+#include <string>
 
 namespace shaderjit {
 namespace unittest {
+
+/// The text of unittests/Inputs/Name. A missing file fails the test here and
+/// gives "", which then fails to provide @test.
+inline std::string testIR(const char *Name) {
+  std::string Path =
+      std::string(SHADERJIT_SOURCE_DIR "/unittests/Inputs/") + Name;
+  llvm::ErrorOr<std::unique_ptr<llvm::MemoryBuffer>> Buf =
+      llvm::MemoryBuffer::getFile(Path);
+  if (!Buf) {
+    ADD_FAILURE() << "cannot read test input " << Path << ": "
+                  << Buf.getError().message();
+    return "";
+  }
+  return (*Buf)->getBuffer().str();
+}
+
+/// Parses IR into Ctx, or reports the parser's diagnostic and returns null.
+inline std::unique_ptr<llvm::Module> parseModule(llvm::StringRef IR,
+                                                 llvm::LLVMContext &Ctx) {
+  llvm::SMDiagnostic Err;
+  std::unique_ptr<llvm::Module> M = llvm::parseAssemblyString(IR, Err, Ctx);
+  if (!M) {
+    std::string Msg;
+    llvm::raw_string_ostream OS(Msg);
+    Err.print("test", OS);
+    ADD_FAILURE() << OS.str();
+  }
+  return M;
+}
 
 /// The analysis managers of Specializer.cpp, for one module.
 struct AnalysisManagers {
@@ -74,15 +106,9 @@ protected:
 
   /// Parses IR and returns its @test, or null after reporting a failure.
   llvm::Function *parse(llvm::StringRef IR) {
-    llvm::SMDiagnostic Err;
-    M = llvm::parseAssemblyString(IR, Err, *Ctx);
-    if (!M) {
-      std::string Msg;
-      llvm::raw_string_ostream OS(Msg);
-      Err.print("test", OS);
-      ADD_FAILURE() << OS.str();
+    M = parseModule(IR, *Ctx);
+    if (!M)
       return nullptr;
-    }
     F = M->getFunction("test");
     if (!F)
       ADD_FAILURE() << "no @test";
@@ -103,10 +129,15 @@ protected:
     return nullptr;
   }
   llvm::BasicBlock *block(llvm::StringRef Name) const {
-    for (llvm::BasicBlock &BB : *F)
+    if (llvm::BasicBlock *BB = findBlock(Name, F))
+      return BB;
+    llvm::report_fatal_error("test IR has no block %" + Name);
+  }
+  static llvm::BasicBlock *findBlock(llvm::StringRef Name, llvm::Function *Fn) {
+    for (llvm::BasicBlock &BB : *Fn)
       if (BB.getName() == Name)
         return &BB;
-    llvm::report_fatal_error("test IR has no block %" + Name);
+    return nullptr;
   }
   llvm::Argument *arg(llvm::StringRef Name) const {
     for (llvm::Argument &A : F->args())

@@ -191,9 +191,8 @@ TEST(UniformityCrossCheckTest, ShaderWithParameterBoundedWhile) {
 /// Parses IR and cross-checks @test.
 void checkIR(StringRef IR, unsigned MinDivergent) {
   LLVMContext Ctx;
-  SMDiagnostic Err;
-  std::unique_ptr<Module> M = parseAssemblyString(IR, Err, Ctx);
-  ASSERT_TRUE(M) << Err.getMessage().str();
+  std::unique_ptr<Module> M = parseModule(IR, Ctx);
+  ASSERT_TRUE(M);
   Function *F = M->getFunction("test");
   ASSERT_TRUE(F);
   CrossCheck R = crossCheck(*F);
@@ -230,78 +229,21 @@ exit:
 }
 
 TEST(UniformityCrossCheckTest, DivergentLoopWithPlainUseAfterIt) {
-  checkIR(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %n = fptosi double %p to i32
-  br label %loop
-loop:
-  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
-  %acc = phi double [ %x, %entry ], [ %B, %loop ]
-  %B = fmul double %acc, %x
-  %i1 = add i32 %i, 1
-  %cmp = icmp slt i32 %i1, %n
-  br i1 %cmp, label %loop, label %exit
-exit:
-  %A = fadd double %B, 1.0
-  ret double %A
-}
-)",
-          /*MinDivergent=*/5);
+  checkIR(testIR("divergent-loop-plain-use.ll"), /*MinDivergent=*/5);
 }
 
 // Regression, see DependenceAnalysisTest.LcssaPhiLeavingDivergentLoop-
 // IsDependent. UniformityInfo marks the LCSSA phi %A (and %C) divergent
 // (temporal divergence); DependenceAnalysis does not.
 TEST(UniformityCrossCheckTest, DivergentLoopLcssaExit) {
-  checkIR(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %n = fptosi double %p to i32
-  br label %loop
-loop:
-  %i = phi i32 [ 0, %entry ], [ %i1, %loop ]
-  %acc = phi double [ %x, %entry ], [ %B, %loop ]
-  %B = fmul double %acc, %x
-  %i1 = add i32 %i, 1
-  %cmp = icmp slt i32 %i1, %n
-  br i1 %cmp, label %loop, label %exit
-exit:
-  %A = phi double [ %B, %loop ]
-  %C = fadd double %A, 1.0
-  ret double %C
-}
-)",
-          /*MinDivergent=*/5);
+  checkIR(testIR("divergent-loop-lcssa-exit.ll"), /*MinDivergent=*/5);
 }
 
 // Regression, see DependenceAnalysisTest.HeaderPhiSelectedByDependent-
 // BackEdges. UniformityInfo marks the header phi %A divergent (the header
 // is a join of its own divergent branch through two back edges).
 TEST(UniformityCrossCheckTest, HeaderPhiSelectedByBackEdges) {
-  checkIR(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  br label %header
-header:
-  %i = phi i32 [ 0, %entry ], [ %i1, %a ], [ %i1, %b ]
-  %A = phi double [ 0.0, %entry ], [ 1.0, %a ], [ %x, %b ]
-  %i1 = add i32 %i, 1
-  %fi = sitofp i32 %i to double
-  %c = fcmp olt double %fi, %p
-  br i1 %c, label %a, label %b
-a:
-  br label %header
-b:
-  %e = icmp slt i32 %i1, 4
-  br i1 %e, label %header, label %exit
-exit:
-  %R = phi double [ %A, %b ]
-  %S = fmul double %R, %p
-  ret double %S
-}
-)",
-          /*MinDivergent=*/4);
+  checkIR(testIR("back-edge-join.ll"), /*MinDivergent=*/4);
 }
 
 } // namespace

@@ -89,19 +89,7 @@ join:
 }
 
 TEST_F(CacheLayoutTest, BooleanTakesOneByte) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %A = fcmp ogt double %x, 0.0
-  br i1 %A, label %then, label %join
-then:
-  %B = fmul double %p, 2.0
-  br label %join
-join:
-  %C = phi double [ %B, %then ], [ %p, %entry ]
-  ret double %C
-}
-)"));
+  ASSERT_TRUE(parse(testIR("cached-branch-condition.ll")));
   CacheLayout L = layout();
   ASSERT_EQ(L.Planes.size(), 1u);
   EXPECT_EQ(L.Planes[0].ElemBytes, 1u);

@@ -62,12 +62,6 @@ protected:
       N += Pred(I);
     return N;
   }
-  static BasicBlock *blockOf(Function *Fn, StringRef Name) {
-    for (BasicBlock &BB : *Fn)
-      if (BB.getName() == Name)
-        return &BB;
-    return nullptr;
-  }
   /// K for an address `gep T, (load (gep ptr, %planes, K)), %pixel`, or -1.
   static int planeIndex(Value *Addr) {
     auto *Elem = dyn_cast<GetElementPtrInst>(Addr);
@@ -160,10 +154,10 @@ TEST_F(SplitShaderTest, LoaderHasNoDependentCodeAndStoresExactlyTheCache) {
                   }),
             0u);
   // The dependent branch on %d became a jump.
-  BasicBlock *Mid = blockOf(Loader, "mid");
+  BasicBlock *Mid = findBlock("mid", Loader);
   ASSERT_TRUE(Mid);
   EXPECT_TRUE(cast<BranchInst>(Mid->getTerminator())->isUnconditional());
-  EXPECT_FALSE(blockOf(Loader, "dep"));
+  EXPECT_FALSE(findBlock("dep", Loader));
   checkPartition();
   verifyAll();
 }
@@ -239,7 +233,7 @@ TEST_F(SplitShaderTest, SpeculatedValueIsStoredAtItsAnchor) {
   ASSERT_EQ(caching().storeBlock(inst("S1")), block("mid"));
   // The loader computes %S and %S1 again at the end of %mid and stores
   // the copy of %S1 there.
-  BasicBlock *Mid = blockOf(Loader, "mid");
+  BasicBlock *Mid = findBlock("mid", Loader);
   ASSERT_TRUE(Mid);
   StoreInst *Store = nullptr;
   for (Instruction &I : *Mid)
@@ -347,18 +341,7 @@ entry:
 }
 
 TEST_F(SplitShaderTest, SeveralReturnsAreAnError) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %c = fcmp ogt double %x, 0.0
-  br i1 %c, label %a, label %b
-a:
-  %A = fmul double %x, %p
-  ret double %A
-b:
-  ret double %p
-}
-)"));
+  ASSERT_TRUE(parse(testIR("several-returns.ll")));
   Expected<SplitResult> R =
       splitShader(*F, fam(), "test.loader", "test.reader");
   ASSERT_FALSE(bool(R));
@@ -374,18 +357,7 @@ b:
 // function that does not verify). Expected: no @test.loader or
 // @test.reader after a failed split; before the fix: @test.loader remains.
 TEST_F(SplitShaderTest, FailedSplitLeavesNoFunctionsBehind) {
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %c = fcmp ogt double %x, 0.0
-  br i1 %c, label %a, label %b
-a:
-  %A = fmul double %x, %p
-  ret double %A
-b:
-  ret double %p
-}
-)"));
+  ASSERT_TRUE(parse(testIR("several-returns.ll")));
   Expected<SplitResult> R =
       splitShader(*F, fam(), "test.loader", "test.reader");
   ASSERT_FALSE(bool(R));
@@ -662,29 +634,8 @@ exit:
 // %R was cached with the value the loader computed after jumping from
 // %header straight to %b.
 TEST_F(SplitShaderRunTest, RunsBackEdgeSelectedHeaderPhiBitExact) {
-  checkBitExact(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  br label %header
-header:
-  %i = phi i32 [ 0, %entry ], [ %i1, %a ], [ %i1, %b ]
-  %A = phi double [ 0.0, %entry ], [ 1.0, %a ], [ %x, %b ]
-  %i1 = add i32 %i, 1
-  %fi = sitofp i32 %i to double
-  %c = fcmp olt double %fi, %p
-  br i1 %c, label %a, label %b
-a:
-  br label %header
-b:
-  %e = icmp slt i32 %i1, 4
-  br i1 %e, label %header, label %exit
-exit:
-  %R = phi double [ %A, %b ]
-  %S = fmul double %R, %p
-  ret double %S
-}
-)",
-                Xs, Ps, /*U=*/0.75, /*ExpectCache=*/false);
+  checkBitExact(testIR("back-edge-join.ll"), Xs, Ps, /*U=*/0.75,
+                /*ExpectCache=*/false);
 }
 
 } // namespace
