@@ -21,6 +21,7 @@
 
 #include "Frontend/Frontend.h"
 #include "Frontend/ShadeABI.h"
+#include "shaderjit/InputFile.h"
 
 #include "clang/Basic/DiagnosticOptions.h"
 #include "clang/CodeGen/CodeGenAction.h"
@@ -185,15 +186,10 @@ std::vector<std::string> Shader::shippedNames() {
 
 Result<std::shared_ptr<const Shader>>
 Shader::compileFile(const std::string &Path) {
-  std::ifstream In(Path, std::ios::binary);
-  if (!In)
-    return Diagnostic::error(Path, "cannot read shader file: " +
-                                       std::string(std::strerror(errno)));
-  std::stringstream SS;
-  SS << In.rdbuf();
-  if (In.bad())
-    return Diagnostic::error(Path, "error reading shader file");
-  return compileSource(SS.str(), Path);
+  auto Text = readInputFile(Path, "shader file", MaxShaderSourceBytes);
+  if (!Text)
+    return Text.diagnostics();
+  return compileSource(*Text, Path);
 }
 
 Result<std::shared_ptr<const Shader>>

@@ -6,6 +6,7 @@ shaderjit_component(shaderjitRender
   Obj.cpp
   GeometricRenderer.cpp
   ImageIO.cpp
+  InputFile.cpp
   SRGB.cpp)
 target_link_libraries(shaderjitRender
   PUBLIC embree TBB::tbb

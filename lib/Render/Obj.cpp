@@ -18,6 +18,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "RenderInternal.h"
+#include "shaderjit/InputFile.h"
 #include "shaderjit/Scene.h"
 
 #include <cerrno>
@@ -289,13 +290,10 @@ Result<TriangleMesh> ObjParser::parse(std::istream &In) {
 } // namespace
 
 Result<TriangleMesh> loadObj(const std::string &Path) {
-  std::error_code Ec;
-  if (std::filesystem::is_directory(Path, Ec))
-    return Diagnostic::error(Path, "cannot open OBJ file: it is a directory");
-  std::ifstream In(Path, std::ios::binary);
-  if (!In)
-    return Diagnostic::error(Path, "cannot open OBJ file: " +
-                                       std::string(std::strerror(errno)));
+  auto Text = readInputFile(Path, "OBJ file", MaxObjBytes);
+  if (!Text)
+    return Text.diagnostics();
+  std::istringstream In(Text.take());
   ObjParser P(Path);
   return P.parse(In);
 }

@@ -18,6 +18,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "RenderInternal.h"
+#include "shaderjit/InputFile.h"
 #include "shaderjit/Scene.h"
 
 #include <nlohmann/json.hpp>
@@ -780,21 +781,14 @@ Result<Scene> parseScene(const std::string &Json, const std::string &Name,
 }
 
 Result<Scene> loadScene(const std::string &Path) {
+  auto Text = readInputFile(Path, "scene", MaxSceneBytes);
+  if (!Text)
+    return Text.diagnostics();
   std::error_code Ec;
-  if (fs::is_directory(Path, Ec))
-    return Diagnostic::error(Path, "cannot read scene: it is a directory");
-  std::ifstream In(Path, std::ios::binary);
-  if (!In)
-    return Diagnostic::error(Path, "cannot read scene: " +
-                                       std::string(std::strerror(errno)));
-  std::stringstream Buffer;
-  Buffer << In.rdbuf();
-  if (In.bad())
-    return Diagnostic::error(Path, "cannot read scene: read error");
   fs::path Folder = fs::absolute(fs::path(Path), Ec).parent_path();
   if (Ec)
     Folder = fs::path(Path).parent_path();
-  return parseScene(Buffer.str(), Path, Folder.lexically_normal().string());
+  return parseScene(*Text, Path, Folder.lexically_normal().string());
 }
 
 } // namespace shaderjit

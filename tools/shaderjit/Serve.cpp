@@ -35,6 +35,7 @@
 
 #include "shaderjit/Engine.h"
 #include "shaderjit/Image.h"
+#include "shaderjit/InputFile.h"
 #include "shaderjit/Scene.h"
 #include "shaderjit/Session.h"
 #include "shaderjit/Shader.h"
@@ -272,19 +273,17 @@ public:
                        " is not a regular file inside the shader folder");
       raise(404, "no shader " + quote(Name) + " in the shader folder");
     }
-    std::ifstream In(P, std::ios::binary);
-    std::ostringstream Text;
-    Text << In.rdbuf();
-    if (!In && !In.eof())
-      raise(500, "cannot read shader " + quote(Name));
-    if (Text.str().size() > MaxShaderBytes)
+    std::error_code EC;
+    if (fs::file_size(P, EC) > MaxShaderSourceBytes)
       raise(413, "shader " + quote(Name) + " is larger than 1 MiB");
+    auto Text = readInputFile(P.string(), "shader file", MaxShaderSourceBytes);
+    if (!Text)
+      raise(500, "cannot read shader " + quote(Name));
     Label = Name;
-    return Shader::compileSource(Text.str(), Name);
+    return Shader::compileSource(*Text, Name);
   }
 
 private:
-  static constexpr size_t MaxShaderBytes = 1 << 20;
   fs::path Root;
 
   /// Empty when Name is a plain file name ending in .c; else why not.

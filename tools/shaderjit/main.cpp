@@ -26,6 +26,10 @@ using namespace shaderjit;
 
 using namespace shaderjit::tool;
 
+/// An image side in pixels; renderGBuffer refuses images whose whole size
+/// is too large, with the memory they would need.
+const CLI::Range ImageSide(1, 65536);
+
 int main(int Argc, char **Argv) {
   CLI::App App{"shaderjit: specializing shaders for interactive shading "
                "(Guenter, Knoblock, Ruf, SIGGRAPH 95)"};
@@ -50,9 +54,9 @@ int main(int Argc, char **Argv) {
   Render->add_option("--gbuffer", R.GBufferPath,
                      "Also write the G-buffer as OpenEXR");
   Render->add_option("--width", R.Width, "Image width (default: the scene's)")
-      ->check(CLI::PositiveNumber);
+      ->check(ImageSide);
   Render->add_option("--height", R.Height, "Image height (default: the scene's)")
-      ->check(CLI::PositiveNumber);
+      ->check(ImageSide);
   Render->add_option("--set", R.Sets, "Set a parameter: OBJECT.PARAM=VALUE");
 
   std::string SpecPath;
@@ -76,9 +80,9 @@ int main(int Argc, char **Argv) {
       "demo", "The paper's experiment on the default scene: specialize every "
               "parameter, reshade, verify");
   Demo->add_option("--width", D.Width, "Image width (default 320)")
-      ->check(CLI::PositiveNumber);
+      ->check(ImageSide);
   Demo->add_option("--height", D.Height, "Image height (default 243)")
-      ->check(CLI::PositiveNumber);
+      ->check(ImageSide);
   Demo->add_option("--out-dir", D.OutDir, "Where to write the plates")
       ->capture_default_str();
   Demo->add_option("--values", D.Values, "Slider positions per parameter")
@@ -112,9 +116,9 @@ int main(int Argc, char **Argv) {
   auto *BenchW = Bench->add_option("--width", B.Width,
                                    "One image size only (default: 320x243 "
                                    "and 1920x1080)")
-                     ->check(CLI::PositiveNumber);
+                     ->check(ImageSide);
   auto *BenchH = Bench->add_option("--height", B.Height, "With --width")
-                     ->check(CLI::PositiveNumber);
+                     ->check(ImageSide);
   BenchW->needs(BenchH);
   BenchH->needs(BenchW);
   Bench->add_option("--runs", B.Runs, "Timed runs per kernel (median)")

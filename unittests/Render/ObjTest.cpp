@@ -156,7 +156,7 @@ TEST(ObjTest, EmptyAndMissingFiles) {
   Result<TriangleMesh> M = loadObj(Missing);
   ASSERT_FALSE(bool(M));
   EXPECT_EQ(M.diagnostics()[0].File, Missing);
-  EXPECT_TRUE(mentions(M.diagnostics(), "cannot open"));
+  EXPECT_TRUE(mentions(M.diagnostics(), "cannot read OBJ file"));
 
   Result<TriangleMesh> Dir = loadObj(T.Path.string());
   ASSERT_FALSE(bool(Dir));

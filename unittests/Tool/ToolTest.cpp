@@ -86,6 +86,13 @@ TEST(ToolTest, BadCommandLinesExitNonZeroWithAMessage) {
   EXPECT_NE(R.Output.find("/nonexistent.c: error: cannot read shader file"),
             std::string::npos)
       << R.Output;
+  // An endless input is refused at its size limit, not read forever.
+  R = run("check /dev/zero");
+  EXPECT_EQ(R.Status, 1) << R.Output;
+  EXPECT_NE(R.Output.find("/dev/zero: error: cannot read shader file: it is "
+                          "larger than 1 MiB"),
+            std::string::npos)
+      << R.Output;
 }
 
 TEST(ToolTest, RenderWritesTheDefaultScene) {
