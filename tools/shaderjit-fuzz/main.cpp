@@ -152,6 +152,9 @@ struct Options {
   std::vector<std::string> Replay;
   std::string WorkerState; ///< set in a worker process
   std::string Resume;      ///< a state file to continue from
+  unsigned Jobs = 1;
+  std::string StatsOut; ///< set in a job: where its counters go at the end
+  std::string Label;    ///< a job's prefix for progress lines
 };
 
 /// Counters of a run; a worker keeps them in its state file so that they
@@ -181,6 +184,8 @@ struct Stats {
 
   std::string serialize() const;
   bool parse(const std::string &Text);
+  /// Adds the counters of another run over other seeds.
+  void merge(const Stats &Other);
 };
 
 std::string oneLine(std::string S) {
@@ -272,6 +277,44 @@ bool Stats::parse(const std::string &Text) {
     }
   }
   return Any;
+}
+
+void Stats::merge(const Stats &Other) {
+  for (auto [Mine, Theirs] :
+       {std::pair{&Shaders, Other.Shaders}, {&Passed, Other.Passed},
+        {&Failed, Other.Failed}, {&Rejected, Other.Rejected},
+        {&Crashes, Other.Crashes}, {&Sets, Other.Sets},
+        {&Unspecialized, Other.Unspecialized},
+        {&Comparisons, Other.Comparisons},
+        {&ShadersWithFallback, Other.ShadersWithFallback},
+        {&SetsWithCache, Other.SetsWithCache},
+        {&CacheBytes, Other.CacheBytes}})
+    *Mine += Theirs;
+  MaxCacheBytes = std::max(MaxCacheBytes, Other.MaxCacheBytes);
+  FrontendSeconds += Other.FrontendSeconds;
+  OriginalSeconds += Other.OriginalSeconds;
+  SpecializeSeconds += Other.SpecializeSeconds;
+  RunSeconds += Other.RunSeconds;
+  if (Other.SlowestSeconds > SlowestSeconds) {
+    SlowestSeconds = Other.SlowestSeconds;
+    SlowestSeed = Other.SlowestSeed;
+  }
+  for (const auto &[V, N] : Other.Failures)
+    Failures[V] += N;
+  for (const auto &[R, F] : Other.Reasons) {
+    auto [It, New] = Reasons.try_emplace(R, F);
+    if (New)
+      continue;
+    It->second.Count += F.Count;
+    if (F.FirstSeed < It->second.FirstSeed) {
+      It->second.FirstSeed = F.FirstSeed;
+      It->second.FirstSet = F.FirstSet;
+    }
+  }
+  FailureLines.insert(FailureLines.end(), Other.FailureLines.begin(),
+                      Other.FailureLines.end());
+  for (const auto &[K, N] : Other.Reductions)
+    Reductions[K] += N;
 }
 
 std::string joinSet(const std::vector<std::string> &Set) {
@@ -372,11 +415,10 @@ struct ChildResult {
   bool TimedOut = false;
 };
 
-/// Runs this program with Args; its stdout and stderr go to OutputPath
-/// (when given) or are inherited.
-ChildResult runSelf(const std::vector<std::string> &Args,
-                    const std::string &OutputPath = "",
-                    double TimeoutSeconds = 0) {
+/// Starts this program with Args; its stdout and stderr go to OutputPath
+/// (when given) or are inherited. Returns its pid, or -1.
+pid_t spawnSelf(const std::vector<std::string> &Args,
+                const std::string &OutputPath = "") {
   std::vector<std::string> Argv = {"/proc/self/exe"};
   Argv.insert(Argv.end(), Args.begin(), Args.end());
   std::vector<char *> CArgs;
@@ -398,6 +440,26 @@ ChildResult runSelf(const std::vector<std::string> &Args,
     ::execv("/proc/self/exe", CArgs.data());
     ::_exit(127);
   }
+  return Pid;
+}
+
+ChildResult resultOf(int Status) {
+  ChildResult R;
+  if (WIFSIGNALED(Status)) {
+    R.Signalled = true;
+    R.Signal = WTERMSIG(Status);
+  } else if (WIFEXITED(Status)) {
+    R.ExitCode = WEXITSTATUS(Status);
+  }
+  return R;
+}
+
+/// Runs this program with Args to the end, or kills it after
+/// TimeoutSeconds (when positive).
+ChildResult runSelf(const std::vector<std::string> &Args,
+                    const std::string &OutputPath = "",
+                    double TimeoutSeconds = 0) {
+  pid_t Pid = spawnSelf(Args, OutputPath);
   ChildResult R;
   if (Pid < 0)
     return R;
@@ -418,13 +480,7 @@ ChildResult runSelf(const std::vector<std::string> &Args,
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (WIFSIGNALED(St)) {
-    R.Signalled = true;
-    R.Signal = WTERMSIG(St);
-  } else if (WIFEXITED(St)) {
-    R.ExitCode = WEXITSTATUS(St);
-  }
-  return R;
+  return resultOf(St);
 }
 
 //===--- Failures ------------------------------------------------------------===//
@@ -722,7 +778,7 @@ int runShaders(const Options &O, Stats &St, const Fixture &F) {
     if (!O.WorkerState.empty())
       writeFile(O.WorkerState, St.serialize());
     if (O.Progress && (Seed + 1 - O.Seed) % O.Progress == 0)
-      std::cerr << "[" << Seed + 1 - O.Seed << "/" << O.Count << "] "
+      std::cerr << O.Label << "[" << Seed + 1 - O.Seed << "/" << O.Count << "] "
                 << St.Passed << " passed, " << St.Failed << " failed, "
                 << St.Sets << " sets, " << St.Comparisons << " pixels, "
                 << int(St.Seconds) << " s" << std::endl;
@@ -808,8 +864,80 @@ int runSupervised(const Options &O, const std::vector<std::string> &Args) {
       break;
   }
   std::filesystem::remove(State, EC);
+  if (!O.StatsOut.empty()) {
+    // A job of runJobs: the parent merges and reports.
+    if (!writeFile(O.StatsOut, St.serialize()))
+      return 1;
+    return St.Failed ? 1 : 0;
+  }
   printSummary(O, St, nullptr);
   return St.Failed ? 1 : 0;
+}
+
+/// Splits the seeds into Jobs contiguous ranges, runs a supervisor for each
+/// in its own process, and reports the merged counters.
+int runJobs(const Options &O, const std::vector<std::string> &Args) {
+  std::error_code EC;
+  std::filesystem::create_directories(O.OutDir, EC);
+  auto T0 = std::chrono::steady_clock::now();
+  struct Job {
+    pid_t Pid;
+    std::string StatsFile;
+    uint64_t First, Count;
+  };
+  std::vector<Job> Jobs;
+  uint64_t First = O.Seed;
+  for (unsigned K = 0; K < O.Jobs; ++K) {
+    uint64_t N = O.Count / O.Jobs + (K < O.Count % O.Jobs);
+    if (N == 0)
+      continue;
+    std::string Label = "job " + std::to_string(K + 1) + " ";
+    std::string File = O.OutDir + "/.stats-" + std::to_string(::getpid()) +
+                       "-" + std::to_string(K + 1);
+    std::filesystem::remove(File, EC);
+    // The options given later win (TakeLast), so the job's own come last.
+    std::vector<std::string> JArgs = Args;
+    for (const std::string &A :
+         {std::string("--jobs"), std::string("1"), std::string("--seed"),
+          std::to_string(First), std::string("--count"), std::to_string(N),
+          std::string("--stats-out"), File, std::string("--label"), Label})
+      JArgs.push_back(A);
+    std::cout << Label << "seeds " << First << ".." << First + N - 1
+              << std::endl;
+    pid_t Pid = spawnSelf(JArgs);
+    if (Pid < 0) {
+      std::cerr << "shaderjit-fuzz: cannot start " << Label << "\n";
+      return 1;
+    }
+    Jobs.push_back({Pid, File, First, N});
+    First += N;
+  }
+  Stats All;
+  bool Broken = false;
+  for (const Job &J : Jobs) {
+    int Status = 0;
+    ::waitpid(J.Pid, &Status, 0);
+    bool Ok;
+    std::string Text = readFile(J.StatsFile, Ok);
+    Stats St;
+    if (!Ok || !St.parse(Text)) {
+      ChildResult R = resultOf(Status);
+      std::cerr << "shaderjit-fuzz: the job for seeds " << J.First << ".."
+                << J.First + J.Count - 1 << " ended without its counters ("
+                << (R.Signalled ? std::string(signalName(R.Signal))
+                                : "status " + std::to_string(R.ExitCode))
+                << ")\n";
+      Broken = true;
+      continue;
+    }
+    std::filesystem::remove(J.StatsFile, EC);
+    All.merge(St);
+  }
+  All.Seconds = std::chrono::duration<double>(
+                    std::chrono::steady_clock::now() - T0)
+                    .count();
+  printSummary(O, All, nullptr);
+  return All.Failed || Broken ? 1 : 0;
 }
 
 //===--- Replay ---------------------------------------------------------------===//
@@ -883,11 +1011,25 @@ int main(int Argc, char **Argv) {
   CLI::App App{"shaderjit-fuzz: differential testing of the shader "
                "specializer on random shaders"};
   Options O;
+  // Jobs are started with their own --jobs, --seed and --count after the
+  // user's, so the last one given wins.
   App.add_option("--count", O.Count, "Number of shaders to generate")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
       ->capture_default_str();
   App.add_option("--seed", O.Seed,
                  "Seed of the first shader (shader k has seed SEED + k)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
       ->capture_default_str();
+  App.add_option("-j,--jobs", O.Jobs,
+                 "Test in this many processes at once, each on its own "
+                 "range of seeds")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  App.add_option("--stats-out", O.StatsOut, "(internal) a job's counters")
+      ->group("");
+  App.add_option("--label", O.Label, "(internal) a job's progress prefix")
+      ->group("");
   App.add_option("--out", O.OutDir,
                  "Folder for failures (failure-SEED.c, crash-SEED.c, "
                  "rejected-SEED.c)")
@@ -955,8 +1097,19 @@ int main(int Argc, char **Argv) {
     return replay(O);
   if (!O.WorkerState.empty())
     return runWorker(O);
+  if (O.Jobs > 1 && (!O.Isolate || !O.Resume.empty())) {
+    std::cerr << "shaderjit-fuzz: --jobs runs isolated workers from the "
+                 "first seed; it cannot be combined with "
+              << (O.Isolate ? "--resume (resume each job's state with its "
+                              "own --seed and --count)"
+                            : "--no-isolate")
+              << "\n";
+    return 2;
+  }
   if (O.Isolate) {
     std::vector<std::string> Args(Argv + 1, Argv + Argc);
+    if (O.Jobs > 1)
+      return runJobs(O, Args);
     return runSupervised(O, Args);
   }
   auto FR = makeFixture(O.Width, O.Height);

@@ -31,6 +31,14 @@ add_test(NAME FuzzResume
           -P ${CMAKE_CURRENT_SOURCE_DIR}/FuzzResume.cmake)
 set_tests_properties(FuzzResume PROPERTIES TIMEOUT 300)
 
+# --jobs merges its jobs' counters into what one process reports
+# (FuzzJobs.cmake).
+add_test(NAME FuzzJobs
+  COMMAND ${CMAKE_COMMAND} -DFUZZ=$<TARGET_FILE:shaderjit-fuzz>
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fuzz-jobs
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/FuzzJobs.cmake)
+set_tests_properties(FuzzJobs PROPERTIES TIMEOUT 300)
+
 # The reduced failures the fuzzer found (regressions/NNN-name.c, the case in
 # the header), one test each: FuzzRegression.NNN-name, labelled
 # fuzz-regression. Those listed here are open bugs and stay disabled until
