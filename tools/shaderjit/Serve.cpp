@@ -370,6 +370,7 @@ public:
         DefaultW(Width), DefaultH(Height), MaxSessions(MaxSessions) {
     for (const SceneObject &O : this->Sc.Objects)
       SceneLabels.push_back(sceneRef(O.Shader));
+    SRGBEncoder::get(); // builds the table now rather than in the first frame
   }
 
   void install(httplib::Server &Svr, bool LoopbackOnly);
