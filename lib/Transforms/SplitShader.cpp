@@ -137,7 +137,9 @@ Error skipRegion(BasicBlock *BB, BasicBlock *Target,
       return splitError("a value needed after a skipped branch has no "
                         "definition on the skipping edge");
   }
-  for (BasicBlock *S : Succs)
+  // Once per edge: a switch may reach one block by several cases, and each
+  // call removes one phi entry.
+  for (BasicBlock *S : successors(BB))
     if (S != Target)
       S->removePredecessor(BB, /*KeepOneInputPHIs=*/true);
   for (PHINode &Phi : Target->phis()) {

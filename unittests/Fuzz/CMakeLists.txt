@@ -52,8 +52,11 @@ foreach(File ${SHADERJIT_FUZZ_REGRESSIONS})
   get_filename_component(Name ${File} NAME_WE)
   add_test(NAME FuzzRegression.${Name}
     COMMAND shaderjit-fuzz --replay ${File} --no-isolate)
+  # A split that does not verify falls back to a correct but unspecialized
+  # reader: still a bug.
   set_tests_properties(FuzzRegression.${Name} PROPERTIES
-    LABELS "fuzz;fuzz-regression" TIMEOUT 300)
+    LABELS "fuzz;fuzz-regression" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "does not verify")
   if(Name IN_LIST SHADERJIT_FUZZ_OPEN_REGRESSIONS)
     set_tests_properties(FuzzRegression.${Name} PROPERTIES DISABLED TRUE)
   endif()
