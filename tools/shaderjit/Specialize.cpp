@@ -77,8 +77,8 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
   printf("Computations that depend on {%s} are underlined:\n\n", Set.c_str());
   printMarkedSource(**S, Info);
   std::vector<std::string> Lines = sourceLines((*S)->source());
-  printf("\nCache: %zu slots, %u bytes per pixel\n", Info.Slots.size(),
-         Info.BytesPerPixel);
+  printf("\nCache: %zu slot%s, %u bytes per pixel\n", Info.Slots.size(),
+         Info.Slots.size() == 1 ? "" : "s", Info.BytesPerPixel);
   for (size_t K = 0; K < Info.Slots.size(); ++K) {
     const CacheSlotInfo &Slot = Info.Slots[K];
     for (size_t V = 0; V < Slot.Values.size(); ++V) {
