@@ -49,6 +49,7 @@
 #include "llvm/Transforms/Utils/ValueMapper.h"
 
 #include <cmath>
+#include <optional>
 
 using namespace llvm;
 
@@ -123,8 +124,10 @@ BasicBlock *uniqueReturnBlock(Function &F) {
 }
 
 /// Replaces BB's terminator by a jump to Target. Phis of Target that gain BB
-/// as a predecessor get poison from it; MayBePoison says whether that is
-/// acceptable for a phi.
+/// as a predecessor get poison from it where MayBePoison allows; a phi that
+/// must have a value gets the one value all its entries have (a join of the
+/// skipped arms that does not depend on the branch), if that is available
+/// at the end of BB.
 Error skipRegion(BasicBlock *BB, BasicBlock *Target,
                  function_ref<bool(PHINode *)> MayBePoison) {
   Instruction *T = BB->getTerminator();
@@ -132,10 +135,22 @@ Error skipRegion(BasicBlock *BB, BasicBlock *Target,
   for (BasicBlock *S : successors(BB))
     Succs.insert(S);
   bool WasPred = Succs.contains(Target);
+  SmallDenseMap<PHINode *, Value *, 4> OnNewEdge;
+  std::optional<DominatorTree> DT; // only for the rare phi that needs it
   for (PHINode &Phi : Target->phis()) {
-    if (!WasPred && !MayBePoison(&Phi))
+    if (WasPred || MayBePoison(&Phi))
+      continue;
+    Value *V = Phi.hasConstantValue();
+    bool Available = V && !isa<UndefValue>(V);
+    if (auto *I = dyn_cast_or_null<Instruction>(V); I && Available) {
+      if (!DT)
+        DT.emplace(*BB->getParent());
+      Available = DT->dominates(I, T);
+    }
+    if (!Available)
       return splitError("a value needed after a skipped branch has no "
                         "definition on the skipping edge");
+    OnNewEdge[&Phi] = V;
   }
   // Once per edge: a switch may reach one block by several cases, and each
   // call removes one phi entry.
@@ -150,7 +165,8 @@ Error skipRegion(BasicBlock *BB, BasicBlock *Target,
         Phi.removeIncomingValue(BB, /*DeletePHIIfEmpty=*/false);
       Phi.addIncoming(V, BB);
     } else {
-      Phi.addIncoming(PoisonValue::get(Phi.getType()), BB);
+      Value *V = OnNewEdge.lookup(&Phi);
+      Phi.addIncoming(V ? V : PoisonValue::get(Phi.getType()), BB);
     }
   }
   BranchInst::Create(Target, T->getIterator());

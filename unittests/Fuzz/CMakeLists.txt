@@ -52,11 +52,12 @@ foreach(File ${SHADERJIT_FUZZ_REGRESSIONS})
   get_filename_component(Name ${File} NAME_WE)
   add_test(NAME FuzzRegression.${Name}
     COMMAND shaderjit-fuzz --replay ${File} --no-isolate)
-  # A split that does not verify falls back to a correct but unspecialized
-  # reader: still a bug.
+  # A split that gives up (a loader or reader that does not verify, a value
+  # missing on a skipping edge) falls back to a correct but unspecialized
+  # reader: in a regression case, still a failure.
   set_tests_properties(FuzzRegression.${Name} PROPERTIES
     LABELS "fuzz;fuzz-regression" TIMEOUT 300
-    FAIL_REGULAR_EXPRESSION "does not verify")
+    FAIL_REGULAR_EXPRESSION "does not verify;no definition on the skipping edge")
   if(Name IN_LIST SHADERJIT_FUZZ_OPEN_REGRESSIONS)
     set_tests_properties(FuzzRegression.${Name} PROPERTIES DISABLED TRUE)
   endif()

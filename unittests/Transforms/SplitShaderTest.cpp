@@ -630,6 +630,33 @@ exit:
                 Xs, Ps, /*U=*/0.75, /*ExpectCache=*/false);
 }
 
+// Regression (shaderjit-fuzz seed 804431 {p2}): %ph joins the dependent
+// branch's arms with one value, so it is independent and the loader needs
+// it, but the loader's jump from %entry straight to %t had no value for it,
+// and the split gave up. The jump now carries that value, %v.
+TEST_F(SplitShaderRunTest, RunsPhiOfOneValueAfterSkippedBranchBitExact) {
+  checkBitExact(R"(
+declare double @llvm.pow.f64(double, double)
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %v = fmul double %x, %u
+  %c = fcmp olt double %x, %p
+  br i1 %c, label %a, label %b
+a:
+  br label %t
+b:
+  br label %t
+t:
+  %ph = phi double [ %v, %a ], [ %v, %b ]
+  %q = phi double [ 1.0, %a ], [ 2.0, %b ]
+  %w = call double @llvm.pow.f64(double %ph, double 1.5)
+  %r = fmul double %w, %q
+  ret double %r
+}
+)",
+                Xs, Ps, /*U=*/0.75);
+}
+
 // Regression (DependenceAnalysisTest.HeaderPhiSelectedByDependentBackEdges):
 // %R was cached with the value the loader computed after jumping from
 // %header straight to %b.
