@@ -27,8 +27,10 @@
 #include "clang/CodeGen/CodeGenAction.h"
 #include "clang/Frontend/CompilerInstance.h"
 #include "clang/Frontend/CompilerInvocation.h"
+#include "clang/Frontend/FrontendActions.h"
 #include "clang/Frontend/MultiplexConsumer.h"
 #include "clang/Frontend/Utils.h"
+#include "clang/Lex/Preprocessor.h"
 #include "llvm/Bitcode/BitcodeWriter.h"
 #include "llvm/IR/LLVMContext.h"
 #include "llvm/IR/Module.h"
@@ -41,6 +43,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <sstream>
 
@@ -125,6 +128,35 @@ protected:
 
 private:
   ShaderInterface &Iface;
+};
+
+/// Clang 17 to 19 loop forever parsing `::` right after `(` in C
+/// (llvm/llvm-project#195367), and `::` means nothing in the dialect. This
+/// pass over the preprocessed tokens (so a `::` made by `##` is seen too)
+/// refuses it before the parser runs.
+class ScopeTokenScan : public clang::PreprocessorFrontendAction {
+public:
+  /// The first `::`, where the file's own line markers say it is.
+  std::optional<Diagnostic> Found;
+
+protected:
+  void ExecuteAction() override {
+    clang::Preprocessor &PP = getCompilerInstance().getPreprocessor();
+    PP.EnterMainSourceFile();
+    clang::Token Tok;
+    do {
+      PP.Lex(Tok);
+      if (Tok.is(clang::tok::coloncolon)) {
+        clang::PresumedLoc L =
+            PP.getSourceManager().getPresumedLoc(Tok.getLocation());
+        Found = Diagnostic::error(L.isValid() ? L.getFilename() : "",
+                                  "'::' is not part of the shader dialect",
+                                  L.isValid() ? L.getLine() : 0,
+                                  L.isValid() ? L.getColumn() : 0);
+        return;
+      }
+    } while (Tok.isNot(clang::tok::eof));
+  }
 };
 
 std::string hashHex(llvm::StringRef Data) {
@@ -241,6 +273,23 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
   // would; a library compiles many shaders in one process.
   Inv->getFrontendOpts().DisableFree = false;
   Inv->getCodeGenOpts().DisableFree = false;
+  {
+    // The scan reports nothing itself (the compile below reports the rest,
+    // and an error limit reached here must not hide a `::` after it).
+    clang::CompilerInstance Scan;
+    Scan.setInvocation(std::make_shared<clang::CompilerInvocation>(*Inv));
+    Scan.createDiagnostics(new clang::IgnoringDiagConsumer(),
+                           /*ShouldOwnClient=*/true);
+    Scan.getDiagnostics().setSuppressAllDiagnostics(true);
+    Scan.createFileManager(FS);
+    ScopeTokenScan Action;
+    Scan.ExecuteAction(Action);
+    if (Action.Found) {
+      if (Action.Found->File.empty())
+        Action.Found->File = MainName;
+      return std::vector<Diagnostic>{*Action.Found};
+    }
+  }
   clang::CompilerInstance CI;
   CI.setInvocation(Inv);
   CI.createDiagnostics(&Consumer, /*ShouldOwnClient=*/false);
