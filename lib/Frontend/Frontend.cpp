@@ -11,9 +11,11 @@
 ///    pure intrinsics) and `-ffp-contract=off` (no fused multiply-add forms
 ///    differently in split code). The IR is target-neutral; the JIT sets its
 ///    own CPU and features on every function it compiles.
-/// 3. The dialect checker runs on the AST before IR emission; clang's own
+/// 3. A preprocessor-only pass refuses `::`, on which clang's C parser can
+///    loop forever (ScopeTokenScan).
+/// 4. The dialect checker runs on the AST before IR emission; clang's own
 ///    errors and the checker's are collected as Diagnostic values.
-/// 4. canonicalizeShader turns the module into the scalar `sj.shade`, which
+/// 5. canonicalizeShader turns the module into the scalar `sj.shade`, which
 ///    is kept as bitcode: each specialization parses its own copy in its own
 ///    LLVMContext, so specializations compile in parallel without locks.
 ///
@@ -44,8 +46,6 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <fstream>
-#include <sstream>
 
 namespace shaderjit {
 
