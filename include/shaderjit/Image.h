@@ -34,8 +34,9 @@ struct Image {
 /// rounded to nearest.
 uint8_t encodeSRGB(float Linear);
 
-/// encodeSRGB through a table (256 KiB, built once on first use), for
+/// encodeSRGB through a table (512 KiB, built once on first use), for
 /// encoding whole frames: the same code for every float, without the pow.
+/// The lookup is inline: it runs three times per pixel of every frame.
 class SRGBEncoder {
 public:
   static const SRGBEncoder &get();
@@ -48,7 +49,15 @@ public:
 
 private:
   SRGBEncoder();
-  uint8_t code(uint32_t Bits) const;
+  uint8_t code(uint32_t Bits) const {
+    const Bucket &E = Buckets[Bits >> 16];
+    if (__builtin_expect(E.Exact, 0)) {
+      float V;
+      std::memcpy(&V, &Bits, 4);
+      return encodeSRGB(V);
+    }
+    return uint8_t(E.Base + ((Bits & 0xFFFF) >= E.Threshold));
+  }
 
   struct Bucket {
     /// The low 16 bits of the first float with code Base + 1; 0x10000,

@@ -77,11 +77,4 @@ SRGBEncoder::SRGBEncoder() : Buckets(1 << 16) {
   }
 }
 
-uint8_t SRGBEncoder::code(uint32_t U) const {
-  const Bucket &E = Buckets[U >> 16];
-  if (__builtin_expect(E.Exact, 0))
-    return encodeBits(U);
-  return uint8_t(E.Base + ((U & 0xFFFF) >= E.Threshold));
-}
-
 } // namespace shaderjit
