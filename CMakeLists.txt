@@ -30,6 +30,7 @@ if(SHADERJIT_LIBFUZZER)
   add_subdirectory(tools/frontend-fuzzer)
 endif()
 add_subdirectory(tools/shaderjit-fuzz)
+add_subdirectory(tools/shaderjit-ulp)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -11,6 +11,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
   python3-matplotlib
   libclang-rt-19-dev
+  libmpfr-dev
   chromium
 )
 # The viewer's tests run in Node.js (npm installs their packages). A Node.js

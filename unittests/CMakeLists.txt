@@ -23,6 +23,7 @@ add_subdirectory(Tool)
 add_subdirectory(Fuzz)
 add_subdirectory(Bench)
 add_subdirectory(Viewer)
+add_subdirectory(Math)
 
 # The embedding example of docs/embedding.md, built against the installed
 # package.

@@ -622,16 +622,27 @@ SJM_FN sjm_dd sjm_log_dd(double x) {
 
 SJM_FN double sj_log(double x) { return sjm_log_dd(x).hi; }
 
-/* The class of x that pow's special cases need (x only). */
+/* pow(x, y) in two parts: what depends on x only (log|x| and a class of x,
+ * three values), then the rest. A specializer that keeps x's part cached
+ * recomputes only sjm_pow_finish. */
 #define SJM_POW_X_ONE 1    /* x == +1 */
 #define SJM_POW_X_NEGFIN 2 /* x < 0, finite */
+#define SJM_POW_X_SIGN 4   /* the sign bit of x (-0 and -inf included) */
 
-SJM_FN double sj_pow(double x, double y) {
-  /* x only: log|x| and its class. Sign bit of x for odd y. */
-  sjm_dd L = sjm_log_dd(__builtin_fabs(x));
-  int xcls = (x == 1.0) | (((x < 0.0) & (x != -__builtin_inf())) << 1);
-  int xsign = (int)(sjm_bits(x) >> 63);
+typedef struct sjm_pow_x {
+  sjm_dd log;
+  int cls;
+} sjm_pow_x;
 
+SJM_FN sjm_pow_x sjm_pow_prepare(double x) {
+  sjm_pow_x px;
+  px.log = sjm_log_dd(__builtin_fabs(x));
+  px.cls = (x == 1.0) | (((x < 0.0) & (x != -__builtin_inf())) << 1) |
+           ((int)(sjm_bits(x) >> 63) << 2);
+  return px;
+}
+
+SJM_FN double sjm_pow_finish(sjm_pow_x px, double y) {
   /* y only. |y| >= 2^64 (and y = +-inf) behaves as y = +-2^64: every x
    * other than +-1 then overflows or underflows, 2^64 is even, and the
    * double-double product stays in range. */
@@ -645,20 +656,25 @@ SJM_FN double sj_pow(double x, double y) {
 
   /* y log|x| in double-double; when it is not finite or beyond the range
    * of exp, its plain product goes on (inf, 0, NaN propagate). */
-  sjm_dd pr = sjm_two_prod(yc, L.hi);
-  sjm_dd z = sjm_fast_two_sum(pr.hi, pr.lo + yc * L.lo);
+  sjm_dd pr = sjm_two_prod(yc, px.log.hi);
+  sjm_dd z = sjm_fast_two_sum(pr.hi, pr.lo + yc * px.log.lo);
   int big = !(pr.hi <= 746.0) | (pr.hi < -746.0);
   double zh = big ? pr.hi : z.hi;
   double zl = big ? 0.0 : z.lo;
   double res = sjm_exp_dd(zh, zl);
 
   /* Negative x: odd y gives the sign, a non-integral y a NaN (x = -0 and
-   * -inf take the sign only, as Annex F says). */
-  res = sjm_double(sjm_bits(res) ^ ((sjm_u64)(xsign & yodd) << 63));
-  int nan = ((xcls & SJM_POW_X_NEGFIN) != 0) & !yint;
-  int one = ((xcls & SJM_POW_X_ONE) != 0) | yzero;
+   * -inf take the sign only, as Annex F says). pow(1, y) = pow(x, 0) = 1. */
+  int neg = ((px.cls & SJM_POW_X_SIGN) != 0) & yodd;
+  int nan = ((px.cls & SJM_POW_X_NEGFIN) != 0) & !yint;
+  int one = ((px.cls & SJM_POW_X_ONE) != 0) | yzero;
+  res = sjm_double(sjm_bits(res) ^ ((sjm_u64)neg << 63));
   res = nan ? __builtin_nan("") : res;
   return one ? 1.0 : res;
+}
+
+SJM_FN double sj_pow(double x, double y) {
+  return sjm_pow_finish(sjm_pow_prepare(x), y);
 }
 
 #endif /* SHADERJIT_MATH_H */
