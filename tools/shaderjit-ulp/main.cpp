@@ -177,6 +177,37 @@ void genPow(Rng &r, double &x, double &y) {
   x = r.coin(0.9) ? r.spread(0, 1022, true) : r.spread(0, 2047, true);
 }
 
+// sin, cos, tan, atan: half over every exponent, half where the reduction
+// and the polynomials work: exponents -30 .. 30, [-10, 10], and the
+// neighbours of multiples of pi/2 (up to 2^22).
+[[maybe_unused]] void genTrig(Rng &r, double &x, double &) {
+  double p = r.unit();
+  if (p < 0.5)
+    x = r.spread(0, 2046, true);
+  else if (p < 0.75)
+    x = r.spread(1023 - 30, 1023 + 30, true);
+  else if (p < 0.9)
+    x = r.uniform(-10.0, 10.0);
+  else {
+    double k = (double)r.range(-(1 << 22), 1 << 22);
+    x = fromBits(toBits(k * 0x1.921fb54442d18p+0) + (uint64_t)r.range(-64, 64));
+  }
+}
+
+// asin, acos: [-1, 1] uniformly, near +-1, and every exponent below 1.
+[[maybe_unused]] void genAsin(Rng &r, double &x, double &) {
+  double p = r.unit();
+  if (p < 0.4)
+    x = r.uniform(-1.0, 1.0);
+  else if (p < 0.5)
+    x = r.coin(0.5) ? 1.0 - r.unit() * std::ldexp(1.0, -(int)r.range(1, 53))
+                    : -1.0 + r.unit() * std::ldexp(1.0, -(int)r.range(1, 53));
+  else if (p < 0.95)
+    x = r.spread(0, 1022, true);
+  else
+    x = r.spread(0, 2047, true);
+}
+
 [[maybe_unused]] void genAtan2(Rng &r, double &y, double &x) {
   if (r.coin(0.5)) {
     y = r.spread(0, 2046, true);
@@ -263,7 +294,14 @@ std::vector<std::pair<double, double>> powSpecials() {
 
 [[maybe_unused]] std::vector<std::pair<double, double>> trigSpecials() {
   return unary({0x1.921fb54442d18p+0, 0x1.921fb54442d18p+1,
-                0x1.921fb54442d18p-1, 1e22, 0x1p1023, 0x1.6p-1000});
+                0x1.921fb54442d18p-1, 1e22, 0x1p1023, 0x1.6p-1000,
+                // the double closest to a multiple of pi/2 (6381956970095103
+                // 2^797), the reduction's switch at 2^20, exponents at the
+                // Payne-Hanek table's row bounds, tan(pi/8) and tan(3pi/8)
+                // (atan's region bounds), 2^-26 (above the tiny cut-offs)
+                0x1.6ac5b262ca1ffp+849, 0x1p20, 0x1.fffffffffffffp+19,
+                0x1.fffffffffffffp+51, 0x1p52, 0x1.fffffffffffffp+83, 0x1p84,
+                0x1.a827999fcef32p-2, 0x1.3504f333f9de6p+1, 0x1p-26});
 }
 
 [[maybe_unused]] std::vector<std::pair<double, double>> atan2Specials() {
@@ -296,12 +334,12 @@ std::vector<Function> registry() {
     Gen gen;
   };
   const Trig trig[] = {
-      {"sin", ulp_sj_sin, ::sin, mpfr_sin, genAll},
-      {"cos", ulp_sj_cos, ::cos, mpfr_cos, genAll},
-      {"tan", ulp_sj_tan, ::tan, mpfr_tan, genAll},
-      {"asin", ulp_sj_asin, ::asin, mpfr_asin, genUnit},
-      {"acos", ulp_sj_acos, ::acos, mpfr_acos, genUnit},
-      {"atan", ulp_sj_atan, ::atan, mpfr_atan, genAll},
+      {"sin", ulp_sj_sin, ::sin, mpfr_sin, genTrig},
+      {"cos", ulp_sj_cos, ::cos, mpfr_cos, genTrig},
+      {"tan", ulp_sj_tan, ::tan, mpfr_tan, genTrig},
+      {"asin", ulp_sj_asin, ::asin, mpfr_asin, genAsin},
+      {"acos", ulp_sj_acos, ::acos, mpfr_acos, genAsin},
+      {"atan", ulp_sj_atan, ::atan, mpfr_atan, genTrig},
   };
   for (const Trig &t : trig)
     if (t.lib)
