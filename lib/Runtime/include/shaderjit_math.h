@@ -550,23 +550,24 @@ SJM_FN double sjm_exp_dd(double zh, double zl) {
   double q = tl + th * (p + rl);
   double v = th + q;
 
-  /* Normal results (and overflow): v 2^k in two exact steps then one
-   * rounding. */
-  sjm_i64 e1 = k >> 1, e2 = k - e1;
-  double res = v * sjm_pow2i(e1) * sjm_pow2i(e2);
+  /* Normal results: v 2^k exactly, by adding k to v's exponent field (v
+   * is in [0.99, 2)). An exponent field past 2046 means overflow. */
+  sjm_u64 rb = sjm_bits(v) + ((sjm_u64)k << 52);
+  double res = (sjm_i64)rb >= 0x7FF0000000000000LL ? __builtin_inf()
+                                                    : sjm_double(rb);
 
-  /* Subnormal results: v would be rounded twice (to 53 bits, then to the
-   * subnormal's precision). Instead, in units of 2^-1022, A = (th + q) 2^(k
-   * + 1022) < 1 is rounded once to a multiple of 2^-52 by adding it to 1. */
+  /* Subnormal results (exponent field <= 0): v would be rounded twice (to
+   * 53 bits, then to the subnormal's precision). Instead, in units of
+   * 2^-1022, A = (th + q) 2^(k + 1022) < 1 is rounded once to a multiple of
+   * 2^-52 by adding it to 1. (k >= -1078, so 2^(k + 1022) is normal.) */
   sjm_i64 ka = k + 1022;
   ka = ka < 0 ? ka : 0;
-  ka = ka < -1000 ? -1000 : ka;
   double as = sjm_pow2i(ka);
   double ah = th * as, al = q * as;
   double t = 1.0 + ah;
   double d = (1.0 - t) + ah;
   double sub = ((t + (d + al)) - 1.0) * 0x1p-1022;
-  res = res < 0x1p-1022 ? sub : res;
+  res = (sjm_i64)rb < (1LL << 52) ? sub : res;
   return zh != zh ? zh + zh : res;
 }
 
