@@ -1,8 +1,16 @@
-# Writes OUTPUT, a C++ fragment holding the dialect header (HEADER) and the
+# Writes OUTPUT, a C++ fragment holding the dialect headers (HEADERS, a
+# |-separated list; the first is the one every shader includes) and the
 # shipped shaders (SHADERS, a |-separated list) as raw string literals.
-# Run as: cmake -DOUTPUT=... -DHEADER=... -DSHADERS=... -P EmbedSources.cmake
-file(READ ${HEADER} HeaderText)
-set(Body "static const char DialectHeader[] = R\"sj_embed(${HeaderText})sj_embed\";\n")
+# Run as: cmake -DOUTPUT=... -DHEADERS=... -DSHADERS=... -P EmbedSources.cmake
+set(Body "struct EmbeddedFile { const char *Name; const char *Text; };\n")
+string(APPEND Body "static const EmbeddedFile DialectHeaders[] = {\n")
+string(REPLACE "|" ";" HEADERS "${HEADERS}")
+foreach(Header ${HEADERS})
+  get_filename_component(Name ${Header} NAME)
+  file(READ ${Header} Text)
+  string(APPEND Body "  {\"${Name}\", R\"sj_embed(${Text})sj_embed\"},\n")
+endforeach()
+string(APPEND Body "};\n")
 string(APPEND Body "struct ShippedShader { const char *Name; const char *Source; };\n")
 string(APPEND Body "static const ShippedShader ShippedShaders[] = {\n")
 string(REPLACE "|" ";" SHADERS "${SHADERS}")

@@ -30,6 +30,12 @@
 ///    is cached anyway, or when two or more such values share it: one slot
 ///    instead of several, for one operation each (Phong on red caches
 ///    kd*diffuse + ambient + ks*specular once, not times green and blue).
+///    More generally, a cached value that a few cheap operations
+///    (MaxRecomputeOps) compute from what the reader has anyway (cached or
+///    recomputed values, uniforms, constants) is recomputed: its slot goes
+///    for no new one. The inlined math library needs this: the Dekker
+///    split of a cached logarithm is three operations on it, not two more
+///    slots.
 /// 6. What remains: uniform instructions are Uniform, the rest of the
 ///    independent ones Static (loader only).
 ///
@@ -88,6 +94,7 @@ public:
   /// Runs the worklist of step 3 to its end.
   void drain();
   Instruction *singleVaryingOperand(Instruction *X) const;
+  bool recomputeCone(Instruction *X, SmallVectorImpl<Instruction *> &Cone);
 
   DenseMap<const Instruction *, std::pair<BasicBlock *,
                                           SmallVector<Instruction *, 8>>>
@@ -224,6 +231,63 @@ Instruction *Classifier::singleVaryingOperand(Instruction *X) const {
   return Only;
 }
 
+/// The most cheap operations step 5 recomputes to save a slot.
+constexpr unsigned MaxRecomputeOps = 4;
+
+bool isCheapOperation(const Instruction *I) {
+  if (isa<UnaryOperator>(I) || isa<CmpInst>(I) || isa<CastInst>(I) ||
+      isa<SelectInst>(I))
+    return true;
+  if (!isa<BinaryOperator>(I))
+    return false;
+  switch (I->getOpcode()) {
+  case Instruction::FDiv:
+  case Instruction::FRem:
+  case Instruction::SDiv:
+  case Instruction::UDiv:
+  case Instruction::SRem:
+  case Instruction::URem:
+    return false;
+  default:
+    return true;
+  }
+}
+
+/// Step 5, general form: collects into Cone the independent instructions
+/// (X first) that compute X from values the reader has anyway; false if
+/// that takes more than MaxRecomputeOps cheap operations.
+bool Classifier::recomputeCone(Instruction *X,
+                               SmallVectorImpl<Instruction *> &Cone) {
+  SmallVector<Instruction *, 8> Work = {X};
+  while (!Work.empty()) {
+    Instruction *I = Work.pop_back_val();
+    if (llvm::is_contained(Cone, I))
+      continue;
+    if (!isCheapOperation(I) || Cone.size() == MaxRecomputeOps)
+      return false;
+    Cone.push_back(I);
+    for (Value *Op : I->operands()) {
+      if (isa<Constant>(Op))
+        continue;
+      if (isa<Argument>(Op)) {
+        if (Varying.isDependent(Op))
+          return false; // a per-pixel input: rule b's business
+        continue;
+      }
+      auto *OpI = dyn_cast<Instruction>(Op);
+      if (!OpI)
+        return false;
+      if (isUniform(OpI) || (OpI != X && Cache.contains(OpI)) ||
+          (Live.contains(OpI) && !Deps.isDependent(OpI)))
+        continue;
+      if (Deps.isDependent(OpI))
+        return false;
+      Work.push_back(OpI);
+    }
+  }
+  return true;
+}
+
 void Classifier::drain() {
   while (!Work.empty()) {
     Instruction *I = Work.pop_back_val();
@@ -264,6 +328,20 @@ void Classifier::run() {
         Speculations.erase(X);
         Remat[X] = "recomputed from a cached operand";
         markLive(X);
+      }
+      Changed = true;
+    }
+    drain();
+    // Cached values the reader can recompute from what it has anyway.
+    for (Instruction *X : SmallVector<Instruction *, 16>(Cache.begin(),
+                                                         Cache.end())) {
+      SmallVector<Instruction *, MaxRecomputeOps> Cone;
+      if (Speculations.count(X) || !recomputeCone(X, Cone))
+        continue;
+      Cache.remove(X);
+      for (Instruction *C : Cone) {
+        Remat[C] = "recomputed from cached operands";
+        markLive(C);
       }
       Changed = true;
     }

@@ -1,15 +1,19 @@
 file(GLOB SHIPPED_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.c)
-set(DIALECT_HEADER ${PROJECT_SOURCE_DIR}/lib/Runtime/include/shaderjit.h)
+# shaderjit.h first: every shader includes it; it includes the math library.
+set(DIALECT_DIR ${PROJECT_SOURCE_DIR}/lib/Runtime/include)
+set(DIALECT_HEADERS ${DIALECT_DIR}/shaderjit.h ${DIALECT_DIR}/shaderjit_math.h
+    ${DIALECT_DIR}/shaderjit_trig.h)
 set(EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/ShippedShaders.inc)
 # A ;-list would split into several command arguments.
 string(REPLACE ";" "|" SHIPPED_SHADERS_ARG "${SHIPPED_SHADERS}")
+string(REPLACE ";" "|" DIALECT_HEADERS_ARG "${DIALECT_HEADERS}")
 add_custom_command(OUTPUT ${EMBEDDED}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${EMBEDDED} -DHEADER=${DIALECT_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${EMBEDDED} "-DHEADERS=${DIALECT_HEADERS_ARG}"
           "-DSHADERS=${SHIPPED_SHADERS_ARG}"
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedSources.cmake
-  DEPENDS ${DIALECT_HEADER} ${SHIPPED_SHADERS}
+  DEPENDS ${DIALECT_HEADERS} ${SHIPPED_SHADERS}
           ${PROJECT_SOURCE_DIR}/cmake/EmbedSources.cmake
-  COMMENT "Embedding the dialect header and shipped shaders"
+  COMMENT "Embedding the dialect headers and shipped shaders"
   VERBATIM)
 
 shaderjit_component(shaderjitFrontend

@@ -50,7 +50,7 @@
 namespace shaderjit {
 
 namespace {
-#include "ShippedShaders.inc" // ShippedShaders[], DialectHeader
+#include "ShippedShaders.inc" // ShippedShaders[], DialectHeaders[]
 
 constexpr const char *HeaderDir = "/__shaderjit";
 constexpr const char *HeaderPath = "/__shaderjit/shaderjit.h";
@@ -232,7 +232,7 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
   I->Source = Source;
   std::vector<Diagnostic> Diags;
 
-  // Only the shader and the dialect header exist for this compile.
+  // Only the shader and the dialect headers exist for this compile.
   auto FS = llvm::makeIntrusiveRefCnt<llvm::vfs::InMemoryFileSystem>();
   llvm::SmallString<256> Cwd;
   llvm::sys::fs::current_path(Cwd);
@@ -240,8 +240,10 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
   std::string MainName = Name.empty() ? std::string("shader.c") : Name;
   FS->addFile(MainName, 0,
               llvm::MemoryBuffer::getMemBufferCopy(Source, MainName));
-  FS->addFile(HeaderPath, 0,
-              llvm::MemoryBuffer::getMemBuffer(DialectHeader, HeaderPath));
+  for (const EmbeddedFile &H : DialectHeaders) {
+    std::string Path = std::string(HeaderDir) + "/" + H.Name;
+    FS->addFile(Path, 0, llvm::MemoryBuffer::getMemBuffer(H.Text, Path));
+  }
 
   std::vector<const char *> Args = {
       "clang", "-c", "-x", "c", "-std=c11", "-O2", "-Xclang",

@@ -364,6 +364,95 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   return J;
 }
 
+/// The full-screen case: one Phong object covering every pixel (a plane
+/// seen from straight above), so that the original's and the readers' times
+/// are those of a whole frame.
+std::string fullScreenScene(int W, int H) {
+  return R"({"camera": {"eye": [0, 4, 0], "look_at": [0, 0, 0],
+                        "up": [0, 0, -1], "fov_y": 40, "width": )" +
+         std::to_string(W) + ", \"height\": " + std::to_string(H) +
+         R"(},
+   "objects": [{"name": "wall", "shape": "plane", "shader": "phong",
+                "transform": {"scale": 60}}]})";
+}
+
+/// A library routine timed alone: a shader that calls it once per pixel on
+/// an argument made from the pixel's world position p and a slider s.
+struct Routine {
+  const char *Name;
+  double S;         ///< the slider's value
+  const char *Expr; ///< the one call
+};
+const Routine Routines[] = {
+    {"none", 1.0, "p.x * s"},
+    {"noise", 0.5, "noise(VecScalarMul(p, s))"},
+    {"pow", 20.0, "pow(fabs(p.x) * 0.01 + 0.05, s)"},
+    {"exp", 0.1, "exp(p.x * s)"},
+    {"log", 1.0, "log(fabs(p.x) * s)"},
+    {"sin", 1.0, "sin(p.x * s)"},
+    {"cos", 1.0, "cos(p.x * s)"},
+    {"tan", 1.0, "tan(p.x * s)"},
+    {"asin", 1.0 / 60, "asin(p.x * s)"},
+    {"acos", 1.0 / 60, "acos(p.x * s)"},
+    {"atan", 1.0, "atan(p.x * s)"},
+    {"atan2", 1.0, "atan2(p.x * s, p.z)"},
+};
+
+std::string routineSource(const Routine &R) {
+  return std::string("void Routine(int i, int j, Vec eye_position, "
+                     "Vec surface_normal, Flt depth, Matrix view_inverse, "
+                     "Matrix model_inverse, Matrix shade_inverse, "
+                     "PImageStruct dib, double s) {\n"
+                     "  Vec p = trans_vector(view_inverse, vec(i, j, depth));\n"
+                     "  double r = ") +
+         R.Expr + ";\n  SetPixelColor(i, j, vec(r, r, r), dib);\n}\n";
+}
+
+/// Times each routine's shader, exact and fast, on Span: milliseconds, and
+/// nanoseconds per call per hardware thread beyond the `none` shader.
+Result<Json> benchRoutines(Engine &E, const PixelSpan &Span,
+                           const ObjectGeometry &Geometry, int Runs) {
+  unsigned Threads = std::max(1u, std::thread::hardware_concurrency());
+  Json Rows = Json::array();
+  double NoneMs[2] = {0, 0};
+  for (const Routine &R : Routines) {
+    auto S = Shader::compileSource(routineSource(R),
+                                   std::string("routine-") + R.Name + ".c");
+    if (!S)
+      return S.diagnostics();
+    std::vector<double> U = makeUniforms(Geometry, {R.S});
+    Json Row;
+    Row["routine"] = R.Name;
+    Row["call"] = R.Expr;
+    Row["s"] = R.S;
+    for (int Mode = 0; Mode < 2; ++Mode) {
+      KernelConfig Config;
+      Config.Fast = Mode == 1;
+      auto K = E.original(**S, Config);
+      if (!K)
+        return K.diagnostics();
+      ColourPlanes Out;
+      (*K)->run(Span, U, Out);
+      std::vector<double> T;
+      for (int Run = 0; Run < Runs; ++Run) {
+        auto T0 = Clock::now();
+        (*K)->run(Span, U, Out);
+        T.push_back(msSince(T0));
+      }
+      Stats St = summarize(T);
+      if (R.Name == std::string("none"))
+        NoneMs[Mode] = St.Median;
+      Json &M = Row[ModeNames[Mode]];
+      M["ms"] = toJson(St);
+      M["ns_per_call"] = Span.size() ? (St.Median - NoneMs[Mode]) * 1e6 *
+                                           Threads / double(Span.size())
+                                     : 0.0;
+    }
+    Rows.push_back(std::move(Row));
+  }
+  return Json{{"pixels", Span.size()}, {"threads", Threads}, {"rows", Rows}};
+}
+
 std::string cpuModel() {
   std::ifstream In("/proc/cpuinfo");
   std::string Line;
@@ -531,6 +620,53 @@ Json evaluateTargets(const Json &Results) {
                        "<= " + fmt("%g", Goal) + " ms", V, ms(V) + " ms",
                        V <= Goal));
   };
+  // Exact math at vector speed: Phong's pow-bound parameters, the full
+  // screen, noise.
+  for (const Json &Res : Resolutions) {
+    std::string Size = std::to_string(Res["width"].get<int>()) + "x" +
+                       std::to_string(Res["height"].get<int>());
+    for (const Json &Sh : Res["shaders"]) {
+      if (Sh["shader"] != "phong")
+        continue;
+      for (const Json &R : Sh["rows"]) {
+        std::string Param = R["param"];
+        double Goal = Param == "specular" ? 4.0
+                      : Param == "lx" || Param == "ly" || Param == "lz"
+                          ? 1.5
+                          : 0.0;
+        if (Goal == 0)
+          continue;
+        double V = R["exact"]["ratio"].get<double>();
+        T.push_back(target("Phong " + Param + " ratio at " + Size + " (exact)",
+                           ">= " + fmt("%g", Goal) + "x", V, ratio(V) + "x",
+                           V >= Goal));
+      }
+    }
+  }
+  const Json &FS = Results["fullscreen"];
+  std::string FSize = std::to_string(FS["width"].get<int>()) + "x" +
+                      std::to_string(FS["height"].get<int>());
+  for (const Json &R : FS["rows"]) {
+    if (R["param"] != "specular")
+      continue;
+    double Exact = R["exact"]["original_ms"]["median"].get<double>();
+    double Fast = R["fast"]["original_ms"]["median"].get<double>();
+    double Over = Fast > 0 ? Exact / Fast : 0;
+    T.push_back(target("full screen " + FSize +
+                           ": exact original / fast original (Phong)",
+                       "<= 1.25x", Over, ratio(Over) + "x", Over <= 1.25));
+    double V = R["exact"]["ratio"].get<double>();
+    T.push_back(target("full screen " + FSize +
+                           ": exact specular reader speedup",
+                       ">= 4x", V, ratio(V) + "x", V >= 4.0));
+  }
+  for (const Json &R : FS["routines"]["rows"])
+    if (R["routine"] == "noise") {
+      double V = R["exact"]["ns_per_call"].get<double>();
+      T.push_back(target("noise: ns per call per core at " + FSize +
+                             " (exact)",
+                         "<= 16 ns", V, fmt("%.1f", V) + " ns", V <= 16.0));
+    }
   Latency("cold_ms", "cold", ColdTargetMs);
   Latency("warm_memory_ms", "warm from memory", WarmTargetMs);
   Latency("disk_ms", "from disk", DiskTargetMs);
@@ -623,6 +759,52 @@ std::string markdown(const Json &Results) {
                   "Phong is omitted), only these statements.\n\n");
     }
   }
+
+  const Json &FS = Results["fullscreen"];
+  O << "## Phong, full screen " << FS["width"].get<int>() << "x"
+    << FS["height"].get<int>() << " (" << FS["pixels"].get<size_t>()
+    << " pixels)\n\n"
+    << "One Phong object covers every pixel (a plane seen from above), with "
+       "the values of "
+    << FS["values_from"].get<std::string>()
+    << ". Exact and fast mode side by side.\n\n"
+    << "| Parameter | User shader | Fast user shader | Cache loader | Cache "
+       "reader | Ratio | Fast reader | Fast ratio | B/px | Verified | Fast max "
+       "error |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
+       "| :---: | ---: |\n";
+  for (const Json &R : FS["rows"]) {
+    const Json &E = R["exact"], &F = R["fast"];
+    O << "| " << R["param"].get<std::string>() << " | "
+      << msStats(E["original_ms"]) << " | " << msStats(F["original_ms"])
+      << " | " << msStats(E["loader_ms"]) << " | " << msStats(E["reader_ms"])
+      << " | " << ratio(E["ratio"].get<double>()) << " | "
+      << ms(F["reader_ms"]["median"].get<double>()) << " | "
+      << ratio(F["ratio"].get<double>()) << " | "
+      << E["bytes_per_pixel"].get<unsigned>()
+      << (readerIsOriginal(E) ? " (reader = original)" : "") << " | "
+      << (E["verified"].get<bool>() ? "yes" : "**NO**") << " | "
+      << fmt("%.3g", F["max_abs_error"].get<double>()) << " |\n";
+  }
+  const Json &RT = FS["routines"];
+  O << "\n## Library routines, full screen\n\n"
+    << "A shader per routine that calls it once per pixel of the full "
+       "screen, on an argument made from the pixel's world position p and a "
+       "slider s; the original kernel, median of "
+    << Results["runs"].get<int>()
+    << " runs. ns/call is per call per hardware thread ("
+    << RT["threads"].get<unsigned>()
+    << "), beyond the shader `none` that makes the argument and calls "
+       "nothing.\n\n"
+    << "| Routine | Call | Exact ms | Exact ns/call | Fast ms | Fast ns/call "
+       "|\n| --- | --- | ---: | ---: | ---: | ---: |\n";
+  for (const Json &R : RT["rows"])
+    O << "| " << R["routine"].get<std::string>() << " | `"
+      << R["call"].get<std::string>() << "` | "
+      << msStats(R["exact"]["ms"]) << " | "
+      << fmt("%.1f", R["exact"]["ns_per_call"].get<double>()) << " | "
+      << msStats(R["fast"]["ms"]) << " | "
+      << fmt("%.1f", R["fast"]["ns_per_call"].get<double>()) << " |\n";
+  O << "\n";
 
   O << "## Specialization latency by phase (ms)\n\n"
     << "Cold compiles with the disk cache off. Front end (once per shader, "
@@ -911,6 +1093,63 @@ int runBench(const BenchOptions &O) {
     MeasureBandwidth("after " + std::to_string(W) + "x" + std::to_string(H));
   }
 
+  // The full-screen case and the library routines, at the largest size.
+  auto [FullW, FullH] = Sizes.back();
+  Json FullScreen;
+  {
+    auto FS = parseScene(fullScreenScene(FullW, FullH), "fullscreen", "");
+    if (!FS)
+      return fail(FS.diagnostics());
+    auto G = renderGBuffer(*FS, FullW, FullH);
+    if (!G)
+      return fail(G.diagnostics());
+    PixelSpan Span = gatherPixels(*G, 1);
+    const ObjectGeometry &Geometry = G->Objects[0];
+    printf("full screen %dx%d: %zu Phong pixels\n", FullW, FullH,
+           Span.size());
+    FullScreen["width"] = FullW;
+    FullScreen["height"] = FullH;
+    FullScreen["pixels"] = Span.size();
+    FullScreen["values_from"] = Shaders[0].ValuesFrom;
+    Json Rows = Json::array();
+    const BenchShader &BS = Shaders[0];
+    for (size_t K = 0; K < BS.Program->params().size(); ++K) {
+      Json Row;
+      Row["param"] = BS.Program->params()[K].Name;
+      ColourPlanes ExactOriginal;
+      for (int Mode = 0; Mode < 2; ++Mode)
+        Row[ModeNames[Mode]] =
+            benchRow(BS, K, Mode, Span, Geometry, O.Runs, &ExactOriginal);
+      const Json &Ex = Row["exact"], &Fa = Row["fast"];
+      printf("  phong    %-10s orig %9s (fast %9s)  reader %9s (fast %9s)  "
+             "%7sx  %s\n",
+             Row["param"].get<std::string>().c_str(),
+             ms(Ex["original_ms"]["median"].get<double>()).c_str(),
+             ms(Fa["original_ms"]["median"].get<double>()).c_str(),
+             ms(Ex["reader_ms"]["median"].get<double>()).c_str(),
+             ms(Fa["reader_ms"]["median"].get<double>()).c_str(),
+             ratio(Ex["ratio"].get<double>()).c_str(),
+             Ex["verified"].get<bool>() ? "verified" : "NOT VERIFIED");
+      fflush(stdout);
+      Rows.push_back(std::move(Row));
+    }
+    FullScreen["rows"] = std::move(Rows);
+
+    printf("library routines on the full screen...\n");
+    fflush(stdout);
+    auto RJ = benchRoutines(E, Span, Geometry, O.Runs);
+    if (!RJ)
+      return fail(RJ.diagnostics());
+    FullScreen["routines"] = std::move(*RJ);
+    for (const Json &R : FullScreen["routines"]["rows"])
+      printf("  %-6s exact %9s ms %7.1f ns/call   fast %9s ms %7.1f ns/call\n",
+             R["routine"].get<std::string>().c_str(),
+             ms(R["exact"]["ms"]["median"].get<double>()).c_str(),
+             R["exact"]["ns_per_call"].get<double>(),
+             ms(R["fast"]["ms"]["median"].get<double>()).c_str(),
+             R["fast"]["ns_per_call"].get<double>());
+  }
+
   // Latency of one Phong parameter, the paper's running example.
   printf("specialization latency...\n");
   fflush(stdout);
@@ -1017,6 +1256,7 @@ int runBench(const BenchOptions &O) {
                   "at least 90x (Table 1)"}};
   Results["specialization"] = std::move(Specialization);
   Results["resolutions"] = std::move(Resolutions);
+  Results["fullscreen"] = std::move(FullScreen);
   Results["latency"] = {{"shader", "phong"},
                         {"param", LatencyParam},
                         {"cold_ms", toJson(summarize(Cold))},
@@ -1063,6 +1303,8 @@ int runBench(const BenchOptions &O) {
     for (const Json &Sh : Res["shaders"])
       for (const Json &R : Sh["rows"])
         Unverified += !R["exact"]["verified"].get<bool>();
+  for (const Json &R : Results["fullscreen"]["rows"])
+    Unverified += !R["exact"]["verified"].get<bool>();
   printf("latency (phong %s): cold %s ms, warm %s ms, disk %s ms (%u disk "
          "hits)\n",
          LatencyParam.c_str(), ms(summarize(Cold).Median).c_str(),

@@ -108,16 +108,26 @@ TEST(FrontendTest, CanonicalFormIsScalarSSAWithPureCallsOnly) {
   EXPECT_FALSE(llvm::verifyFunction(*F, &llvm::errs()));
   EXPECT_TRUE(F->getAttributes().hasParamAttr(shadeabi::ArgDepth, shadeabi::PixelAttr));
   EXPECT_FALSE(F->getAttributes().hasParamAttr(shadeabi::ArgEye, shadeabi::PixelAttr));
-  bool SawPow = false;
+  // pow is shaderjit's own library, inlined: what remains of calls are the
+  // exact intrinsics (sqrt, fabs, floor, ...), never a transcendental one.
   for (llvm::Instruction &I : llvm::instructions(*F)) {
     EXPECT_FALSE(llvm::isa<llvm::AllocaInst>(I)) << "not promoted to SSA";
     EXPECT_FALSE(llvm::isa<llvm::StoreInst>(I));
-    if (auto *II = llvm::dyn_cast<llvm::IntrinsicInst>(&I))
-      SawPow |= II->getIntrinsicID() == llvm::Intrinsic::pow;
-    else
+    if (auto *II = llvm::dyn_cast<llvm::IntrinsicInst>(&I)) {
+      llvm::Intrinsic::ID ID = II->getIntrinsicID();
+      EXPECT_TRUE(ID == llvm::Intrinsic::sqrt || ID == llvm::Intrinsic::fabs ||
+                  ID == llvm::Intrinsic::floor || ID == llvm::Intrinsic::ceil ||
+                  ID == llvm::Intrinsic::trunc || ID == llvm::Intrinsic::rint ||
+                  ID == llvm::Intrinsic::minnum ||
+                  ID == llvm::Intrinsic::maxnum ||
+                  ID == llvm::Intrinsic::copysign ||
+                  ID == llvm::Intrinsic::fptosi_sat ||
+                  ID == llvm::Intrinsic::fptoui_sat)
+          << "not an exact intrinsic: " << II->getCalledFunction()->getName().str();
+    } else {
       EXPECT_FALSE(llvm::isa<llvm::CallBase>(I)) << "non-intrinsic call";
+    }
   }
-  EXPECT_TRUE(SawPow) << "pow should be the pure intrinsic";
   // No fast-math flags: exact mode keeps IEEE semantics as written.
   for (llvm::Instruction &I : llvm::instructions(*F))
     if (llvm::isa<llvm::FPMathOperator>(I))

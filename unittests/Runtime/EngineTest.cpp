@@ -70,7 +70,9 @@ TEST(EngineTest, DiskCacheServesAnotherEngine) {
   ASSERT_TRUE(Sp) << Sp.message();
   EXPECT_EQ(B.stats().DiskHits, 1u);
   EXPECT_EQ(B.stats().Compiles, 0u);
-  EXPECT_EQ((*Sp)->info().BytesPerPixel, 16u);
+  // n_dot_h, kd*diffuse + ambient, and the logarithm of n_dot_h inside pow
+  // as a double-double.
+  EXPECT_EQ((*Sp)->info().BytesPerPixel, 32u);
   EXPECT_EQ(runSpecular(**Sp, 42), Want);
 }
 

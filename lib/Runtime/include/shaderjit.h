@@ -37,25 +37,31 @@ typedef ImageStruct *PImageStruct;
 
 #define SJ_LIB static inline __attribute__((always_inline, unused))
 
-/* Math: the C library's names. Without errno these compile to LLVM's math
- * intrinsics, which the analyses know to be pure. */
+/* Math: the C library's names. The exact ones (sqrt, floor, ceil, fabs,
+ * fmod, fmin, fmax) compile to LLVM's intrinsics and instructions. */
 double sqrt(double);
-double pow(double, double);
-double exp(double);
-double log(double);
-double sin(double);
-double cos(double);
-double tan(double);
-double asin(double);
-double acos(double);
-double atan(double);
-double atan2(double, double);
 double floor(double);
 double ceil(double);
 double fabs(double);
 double fmod(double, double);
 double fmin(double, double);
 double fmax(double, double);
+
+/* The transcendental functions are shaderjit's own (shaderjit_math.h,
+ * shaderjit_trig.h): the same bits in every kernel, scalar or vector, and
+ * open to specialization. Being static, these are not the C library's
+ * builtins: clang neither folds nor lowers them. */
+#include "shaderjit_trig.h"
+SJ_LIB double pow(double x, double y) { return sj_pow(x, y); }
+SJ_LIB double exp(double x) { return sj_exp(x); }
+SJ_LIB double log(double x) { return sj_log(x); }
+SJ_LIB double sin(double x) { return sj_sin(x); }
+SJ_LIB double cos(double x) { return sj_cos(x); }
+SJ_LIB double tan(double x) { return sj_tan(x); }
+SJ_LIB double asin(double x) { return sj_asin(x); }
+SJ_LIB double acos(double x) { return sj_acos(x); }
+SJ_LIB double atan(double x) { return sj_atan(x); }
+SJ_LIB double atan2(double y, double x) { return sj_atan2(y, x); }
 
 /* Vectors (the paper's names, then the rest). */
 SJ_LIB Vec vec(double x, double y, double z) {
@@ -127,10 +133,14 @@ SJ_LIB double sj_fade(double t) {
 }
 SJ_LIB double sj_lerp(double t, double a, double b) { return a + t * (b - a); }
 SJ_LIB double sj_grad(int hash, double x, double y, double z) {
+  /* Selects only: h == 12 || h == 14 would become a switch, which stops
+   * the loop vectorizer; (h | 2) == 14 is the same test. */
   int h = hash & 15;
   double u = h < 8 ? x : y;
-  double v = h < 4 ? y : (h == 12 || h == 14 ? x : z);
-  return ((h & 1) == 0 ? u : -u) + ((h & 2) == 0 ? v : -v);
+  double xz = (h | 2) == 14 ? x : z;
+  double v = h < 4 ? y : xz;
+  double nu = -u, nv = -v;
+  return ((h & 1) == 0 ? u : nu) + ((h & 2) == 0 ? v : nv);
 }
 
 /* Lattice coordinate modulo 256, wrapped in double so that huge, infinite or
