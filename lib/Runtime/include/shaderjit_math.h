@@ -647,10 +647,16 @@ SJM_FN double sjm_pow_finish(sjm_pow_x px, double y) {
   /* y only. |y| >= 2^64 (and y = +-inf) behaves as y = +-2^64: every x
    * other than +-1 then overflows or underflows, 2^64 is even, and the
    * double-double product stays in range. */
-  double fy = __builtin_floor(y);
-  double hy = 0.5 * y;
-  int yint = fy == y; /* true for +-inf, false for NaN */
-  int yodd = yint & (__builtin_floor(hy) != hy);
+  /* Integral and odd y without floor (a libm call where SSE4.1 is
+   * missing): below 2^52, ay + 2^52 rounds ay to an integer, whose parity
+   * is the last bit; from 2^52 to 2^53 the last bit of ay is its parity;
+   * from 2^53 on every double is even. */
+  double ay = __builtin_fabs(y);
+  double sy = ay + 0x1p52;
+  int ylarge = ay >= 0x1p52;
+  int yint = ylarge | ((sy - 0x1p52) == ay); /* true for +-inf, not NaN */
+  sjm_u64 ylast = (ylarge ? sjm_bits(ay) : sjm_bits(sy)) & 1;
+  int yodd = yint & (ay < 0x1p53) & (int)ylast;
   int yzero = y == 0.0;
   double yc = y > 0x1p64 ? 0x1p64 : y;
   yc = yc < -0x1p64 ? -0x1p64 : yc;
