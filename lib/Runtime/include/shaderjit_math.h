@@ -96,7 +96,7 @@ SJM_FN sjm_dd sjm_two_prod(double a, double b) {
  *        sjm_exp_dd).
  *   log  x = 2^e m, m in [sqrt(1/2), sqrt(2)); r = m inv_j - 1 exactly (as
  *        a double-double), log x = e ln2 - log(inv_j) + log1p(r), summed in
- *        double-double (relative error about 2^-70) so that pow can use it.
+ *        double-double (relative error below 2^-68) so that pow can use it.
  *   pow  exp(y log|x|) with log|x| and the product in double-double; the
  *        x-only part (log|x|, the class of x) comes first, then the y-only
  *        tests, then the combination, so that specializing on either
@@ -573,7 +573,7 @@ SJM_FN double sjm_exp_dd(double zh, double zl) {
 
 SJM_FN double sj_exp(double x) { return sjm_exp_dd(x, 0.0); }
 
-/* log(x) as a double-double, relative error about 2^-70, for x >= 0;
+/* log(x) as a double-double, relative error below 2^-68, for x >= 0;
  * log(+0) = -inf, log(+inf) = +inf, NaN for NaN and x < 0 (lo = 0 then). */
 SJM_FN sjm_dd sjm_log_dd(double x) {
   /* Subnormals: scale into the normal range. */
