@@ -26,7 +26,7 @@ enum class MathMode;
 /// How kernels are compiled.
 struct KernelConfig {
   /// Exact (default) keeps loader-then-reader bit-identical to the original;
-  /// Fast uses vector math and contraction.
+  /// Fast allows contraction into fused multiply-adds.
   bool Fast = false;
   /// Write double colours (the verifier compares unrounded values).
   bool DoubleOutput = false;

@@ -161,27 +161,17 @@ Expected<Function *> buildWrapper(Module &M, Function &Shader,
   return Wrapper;
 }
 
-bool isLibraryMath(StringRef Name) {
-  static const char *const Names[] = {"sin",   "cos",  "tan",  "asin",
-                                      "acos",  "atan", "atan2", "exp",
-                                      "log",   "pow",  "sqrt", "floor",
-                                      "ceil",  "fabs", "fmod", "fmin",
-                                      "fmax"};
-  return llvm::is_contained(Names, Name);
-}
-
 /// Rejects what the analyses do not model. After canonicalization a valid
 /// shader holds only arithmetic, comparisons, phis, selects, loads from
 /// constant tables and pure intrinsics.
 Error checkCanonical(Function &F) {
   for (Instruction &I : instructions(F)) {
     if (auto *CB = dyn_cast<CallBase>(&I)) {
-      // Pure intrinsics, and the C library's math functions that LLVM has
-      // no intrinsic for (atan2, asin, ...), declared memory(none) because
-      // errno is off.
+      // Pure intrinsics only: the transcendental functions are the
+      // library's own code, inlined; the exact ones (sqrt, floor, fabs,
+      // ...) are intrinsics.
       Function *Callee = CB->getCalledFunction();
-      if (!Callee || !CB->doesNotAccessMemory() ||
-          (!Callee->isIntrinsic() && !isLibraryMath(Callee->getName())))
+      if (!Callee || !CB->doesNotAccessMemory() || !Callee->isIntrinsic())
         return internalError(
             "the canonical shader still calls '" +
             (Callee ? Callee->getName() : StringRef("<indirect>")) + "'");

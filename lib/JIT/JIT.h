@@ -30,8 +30,8 @@ namespace shaderjit {
 
 /// How floating point is compiled.
 enum class MathMode {
-  Exact, ///< IEEE as written: no contraction, scalar libm; bit-exact.
-  Fast,  ///< libmvec vector math and FMA contraction; not bit-exact.
+  Exact, ///< IEEE as written: no contraction; bit-exact.
+  Fast,  ///< FMA contraction allowed; not bit-exact.
 };
 
 struct KernelOptions {

@@ -7,8 +7,9 @@
 ///    `getenv` fails to link instead of reaching the host (ORC in LLVM 19
 ///    links every process symbol by default).
 /// 2. Each compile optimizes its module with the O3 pipeline (loop and SLP
-///    vectorization on; in fast mode with libmvec registered as the vector
-///    library before the function analyses, and contraction allowed), then
+///    vectorization on; in fast mode with contraction allowed; the math
+///    library is the shader's own IR in both modes, so no vector library is
+///    registered), then
 ///    generates a relocatable object and links it into a JITDylib of its
 ///    own (so names never clash and dropping a kernel frees its code). The
 ///    object is kept: the disk cache stores it and loadObject links it again
@@ -19,7 +20,6 @@
 #include "JIT/JIT.h"
 #include "Frontend/AnalysisManagers.h"
 
-#include "llvm/Analysis/TargetLibraryInfo.h"
 #include "llvm/ADT/ScopeExit.h"
 #include "llvm/ExecutionEngine/Orc/ExecutionUtils.h"
 #include "llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h"
@@ -156,17 +156,6 @@ Expected<JITEngine &> JITEngine::get() {
                         JITSymbolFlags::Exported | JITSymbolFlags::Callable};
                   if (Error E = JD.define(orc::absoluteSymbols(Symbols)))
                     return std::move(E);
-                  // Fast mode's vector math: glibc's _ZGV* variants only.
-                  char Prefix = J.getDataLayout().getGlobalPrefix();
-                  auto MVec = orc::DynamicLibrarySearchGenerator::Load(
-                      "libmvec.so.1", Prefix,
-                      [](const orc::SymbolStringPtr &Name) {
-                        return (*Name).starts_with("_ZGV");
-                      });
-                  if (MVec)
-                    JD.addGenerator(std::move(*MVec));
-                  else
-                    consumeError(MVec.takeError());
                   return &JD;
                 })
             .create();
@@ -215,15 +204,7 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
   PTO.LoopVectorization = true;
   PTO.SLPVectorization = true;
   PassBuilder PB(TM->get(), PTO);
-  Triple TT(M.getTargetTriple());
-  TargetLibraryInfoImpl TLII(TT);
-  if (Mode == MathMode::Fast)
-    TLII.addVectorizableFunctionsFromVecLib(TargetLibraryInfoImpl::LIBMVEC_X86,
-                                            TT);
-  // Registered before the defaults so that it is the one used.
-  AnalysisManagers AM(PB, [&](FunctionAnalysisManager &FAM) {
-    FAM.registerPass([&] { return TargetLibraryAnalysis(TLII); });
-  });
+  AnalysisManagers AM(PB);
   ModulePassManager MPM = PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3);
   MPM.run(M, AM.MAM);
 }
@@ -247,7 +228,6 @@ JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
   std::vector<std::string> Allowed = allowedSymbols();
   for (Function &F : *M)
     if (F.isDeclaration() && !F.isIntrinsic() && !F.use_empty() &&
-        !F.getName().starts_with("_ZGV") &&
         std::find(Allowed.begin(), Allowed.end(), F.getName().str()) ==
             Allowed.end())
       return createStringError(inconvertibleErrorCode(),
