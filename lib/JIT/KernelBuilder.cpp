@@ -16,6 +16,10 @@
 ///    pointers, which SROA turns back into the noalias arguments.
 /// 4. Every loop of the shader counts its iterations per chunk; past the
 ///    budget the kernel reports through KernelArgs::Status and returns.
+/// 5. The pixel loop asks the vectorizer to fold its tail into masked
+///    vector iterations: with the math library inlined, a scalar remainder
+///    loop would be a second copy of the whole shader, and generating it
+///    costs a fifth of a cold specialization (bench, latency table).
 ///
 //===----------------------------------------------------------------------===//
 
@@ -189,7 +193,14 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   Value *Next = B.CreateAdd(Idx, ConstantInt::get(I64, 1), "idx.next",
                             /*HasNUW=*/true, /*HasNSW=*/true);
   Idx->addIncoming(Next, Header);
-  B.CreateCondBr(B.CreateICmpSLT(Next, End), Header, Exit);
+  BranchInst *Latch = B.CreateCondBr(B.CreateICmpSLT(Next, End), Header, Exit);
+  // Step 5: the vector loop's last iteration masks off the pixels past End.
+  MDNode *Predicate = MDNode::get(
+      Ctx, {MDString::get(Ctx, "llvm.loop.vectorize.predicate.enable"),
+            ConstantAsMetadata::get(ConstantInt::getTrue(Ctx))});
+  MDNode *LoopID = MDNode::getDistinct(Ctx, {nullptr, Predicate});
+  LoopID->replaceOperandWith(0, LoopID);
+  Latch->setMetadata(LLVMContext::MD_loop, LoopID);
   B.SetInsertPoint(Exit);
   B.CreateRetVoid();
   addIterationBudget(*Loop, *BodyCall, Header, Iterations, StatusArg);

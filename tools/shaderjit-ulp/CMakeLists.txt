@@ -1,5 +1,16 @@
 # shaderjit-ulp: the accuracy of the math library (lib/Runtime/include/
 # shaderjit_math.h, shaderjit_trig.h) against MPFR; docs/math.md.
+
+# The library compiled natively as scalar C: IEEE operations only, no
+# contraction into fused multiply-adds (GCC contracts by default). The tool
+# measures it; the runtime tests compare JIT'd kernels with it.
+add_library(shaderjitMathNative STATIC Library.c)
+target_include_directories(shaderjitMathNative PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/Runtime/include)
+target_compile_options(shaderjitMathNative PRIVATE
+  -O2 -ffp-contract=off -fno-fast-math)
+set_target_properties(shaderjitMathNative PROPERTIES C_STANDARD 99)
+
 # MPFR and GMP ship no CMake configuration: found by hand, and the tool (with
 # its test, unittests/Math) is skipped without them.
 find_path(MPFR_INCLUDE_DIR mpfr.h)
@@ -12,34 +23,11 @@ if(NOT MPFR_INCLUDE_DIR OR NOT MPFR_LIBRARY OR NOT GMP_LIBRARY)
 endif()
 find_package(Threads REQUIRED)
 
-set(SHADERJIT_RUNTIME_INCLUDE ${PROJECT_SOURCE_DIR}/lib/Runtime/include)
-add_executable(shaderjit-ulp main.cpp Library.c)
-target_include_directories(shaderjit-ulp PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR} ${SHADERJIT_RUNTIME_INCLUDE} ${MPFR_INCLUDE_DIR})
-target_link_libraries(shaderjit-ulp PRIVATE
+add_executable(shaderjit-ulp main.cpp)
+target_include_directories(shaderjit-ulp PRIVATE ${MPFR_INCLUDE_DIR})
+target_link_libraries(shaderjit-ulp PRIVATE shaderjitMathNative
   ${MPFR_LIBRARY} ${GMP_LIBRARY} Threads::Threads m)
-# The library as the shaders compile it: IEEE operations only, no
-# contraction into fused multiply-adds (GCC contracts by default).
-set_source_files_properties(Library.c PROPERTIES
-  COMPILE_OPTIONS "-O2;-ffp-contract=off;-fno-fast-math")
-set_target_properties(shaderjit-ulp PROPERTIES C_STANDARD 99)
 
-# The functions measured (unittests/Math makes a test of each): exp, log,
-# pow, and each trigonometric function that shaderjit_trig.h defines
-# (sj_<name>); CMake re-reads the header when it changes.
-set(ulp_functions exp log pow)
-set(trig_header ${SHADERJIT_RUNTIME_INCLUDE}/shaderjit_trig.h)
-if(EXISTS ${trig_header})
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${trig_header})
-  file(READ ${trig_header} trig_text)
-  set(trig_defs SJ_ULP_HAVE_TRIG)
-  foreach(fn sin cos tan asin acos atan atan2)
-    if(trig_text MATCHES "[^A-Za-z0-9_]sj_${fn}[ \t]*\\(")
-      string(TOUPPER ${fn} FN)
-      list(APPEND trig_defs SJ_ULP_HAVE_${FN})
-      list(APPEND ulp_functions ${fn})
-    endif()
-  endforeach()
-  set_property(SOURCE Library.c APPEND PROPERTY COMPILE_DEFINITIONS ${trig_defs})
-endif()
-set_property(GLOBAL PROPERTY SHADERJIT_ULP_FUNCTIONS ${ulp_functions})
+# The functions measured; unittests/Math makes a test of each.
+set_property(GLOBAL PROPERTY SHADERJIT_ULP_FUNCTIONS
+  exp log pow sin cos tan asin acos atan atan2)

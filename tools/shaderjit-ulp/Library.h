@@ -1,8 +1,8 @@
 /*===- Library.h - The math library, compiled natively for measurement ----===*
  *
- * Library.c compiles lib/Runtime/include/shaderjit_math.h (and
- * shaderjit_trig.h where it exists) as C with contraction off and exports
- * each entry point as an ordinary function.
+ * Library.c compiles lib/Runtime/include/shaderjit_math.h and
+ * shaderjit_trig.h as C with contraction off and exports each entry point as
+ * an ordinary function.
  *===----------------------------------------------------------------------===*/
 #ifndef SHADERJIT_ULP_LIBRARY_H
 #define SHADERJIT_ULP_LIBRARY_H
@@ -11,17 +11,19 @@
 extern "C" {
 #endif
 
+typedef double (*ulp_fn1)(double);
+typedef double (*ulp_fn2)(double, double);
+
 double ulp_sj_exp(double);
 double ulp_sj_log(double);
 double ulp_sj_pow(double, double);
-
-/* Trigonometric functions: defined when shaderjit_trig.h defines them
- * (CMake sets SJ_ULP_HAVE_<NAME> for each); null otherwise. */
-typedef double (*ulp_fn1)(double);
-typedef double (*ulp_fn2)(double, double);
-extern const ulp_fn1 ulp_sj_sin, ulp_sj_cos, ulp_sj_tan, ulp_sj_asin,
-    ulp_sj_acos, ulp_sj_atan;
-extern const ulp_fn2 ulp_sj_atan2;
+double ulp_sj_sin(double);
+double ulp_sj_cos(double);
+double ulp_sj_tan(double);
+double ulp_sj_asin(double);
+double ulp_sj_acos(double);
+double ulp_sj_atan(double);
+double ulp_sj_atan2(double y, double x);
 
 #ifdef __cplusplus
 }

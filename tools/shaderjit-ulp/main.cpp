@@ -167,20 +167,10 @@ void genPow(Rng &r, double &x, double &y) {
   }
 }
 
-// Over every exponent, both signs (sin, cos, tan, atan).
-[[maybe_unused]] void genAll(Rng &r, double &x, double &) {
-  x = r.spread(0, 2046, true);
-}
-
-// Mostly |x| < 1 (asin, acos).
-[[maybe_unused]] void genUnit(Rng &r, double &x, double &) {
-  x = r.coin(0.9) ? r.spread(0, 1022, true) : r.spread(0, 2047, true);
-}
-
 // sin, cos, tan, atan: half over every exponent, half where the reduction
 // and the polynomials work: exponents -30 .. 30, [-10, 10], and the
 // neighbours of multiples of pi/2 (up to 2^22).
-[[maybe_unused]] void genTrig(Rng &r, double &x, double &) {
+void genTrig(Rng &r, double &x, double &) {
   double p = r.unit();
   if (p < 0.5)
     x = r.spread(0, 2046, true);
@@ -195,7 +185,7 @@ void genPow(Rng &r, double &x, double &y) {
 }
 
 // asin, acos: [-1, 1] uniformly, near +-1, and every exponent below 1.
-[[maybe_unused]] void genAsin(Rng &r, double &x, double &) {
+void genAsin(Rng &r, double &x, double &) {
   double p = r.unit();
   if (p < 0.4)
     x = r.uniform(-1.0, 1.0);
@@ -208,7 +198,7 @@ void genPow(Rng &r, double &x, double &y) {
     x = r.spread(0, 2047, true);
 }
 
-[[maybe_unused]] void genAtan2(Rng &r, double &y, double &x) {
+void genAtan2(Rng &r, double &y, double &x) {
   if (r.coin(0.5)) {
     y = r.spread(0, 2046, true);
     x = r.spread(0, 2046, true);
@@ -292,7 +282,7 @@ std::vector<std::pair<double, double>> powSpecials() {
   return out;
 }
 
-[[maybe_unused]] std::vector<std::pair<double, double>> trigSpecials() {
+std::vector<std::pair<double, double>> trigSpecials() {
   return unary({0x1.921fb54442d18p+0, 0x1.921fb54442d18p+1,
                 0x1.921fb54442d18p-1, 1e22, 0x1p1023, 0x1.6p-1000,
                 // the double closest to a multiple of pi/2 (6381956970095103
@@ -304,7 +294,7 @@ std::vector<std::pair<double, double>> powSpecials() {
                 0x1.a827999fcef32p-2, 0x1.3504f333f9de6p+1, 0x1p-26});
 }
 
-[[maybe_unused]] std::vector<std::pair<double, double>> atan2Specials() {
+std::vector<std::pair<double, double>> atan2Specials() {
   std::vector<double> v = commonSpecials();
   std::vector<std::pair<double, double>> out;
   for (double y : v)
@@ -324,11 +314,10 @@ std::vector<Function> registry() {
       {"pow", 2, nullptr, ulp_sj_pow, nullptr, ::pow, nullptr, mpfr_pow,
        genPow, powSpecials},
   };
-  // Trigonometric functions (lib/Runtime/include/shaderjit_trig.h): a row
-  // for each that the header defines (Library.c gives null otherwise).
+  // The trigonometric functions (lib/Runtime/include/shaderjit_trig.h).
   struct Trig {
     const char *name;
-    ulp_fn1 lib;
+    double (*lib)(double);
     double (*glibc)(double);
     MpFn1 mp;
     Gen gen;
@@ -342,12 +331,11 @@ std::vector<Function> registry() {
       {"atan", ulp_sj_atan, ::atan, mpfr_atan, genTrig},
   };
   for (const Trig &t : trig)
-    if (t.lib)
-      fs.push_back({t.name, 1, t.lib, nullptr, t.glibc, nullptr, t.mp, nullptr,
-                    t.gen, trigSpecials});
-  if (ulp_sj_atan2) // atan2(y, x): the first argument is y.
-    fs.push_back({"atan2", 2, nullptr, ulp_sj_atan2, nullptr, ::atan2, nullptr,
-                  mpfr_atan2, genAtan2, atan2Specials});
+    fs.push_back({t.name, 1, t.lib, nullptr, t.glibc, nullptr, t.mp, nullptr,
+                  t.gen, trigSpecials});
+  // atan2(y, x): the first argument is y.
+  fs.push_back({"atan2", 2, nullptr, ulp_sj_atan2, nullptr, ::atan2, nullptr,
+                mpfr_atan2, genAtan2, atan2Specials});
   return fs;
 }
 

@@ -2,5 +2,7 @@ shaderjit_unittest(RuntimeTests
   BitExactTest.cpp
   EngineTest.cpp
   SessionTest.cpp
-  SafetyTest.cpp)
-target_link_libraries(RuntimeTests PRIVATE shaderjitSession shaderjitRuntime shaderjitRender)
+  SafetyTest.cpp
+  MathKernelTest.cpp)
+target_link_libraries(RuntimeTests PRIVATE shaderjitSession shaderjitRuntime shaderjitRender
+  shaderjitMathNative)

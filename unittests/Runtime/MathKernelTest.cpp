@@ -1,0 +1,222 @@
+//===- MathKernelTest.cpp - The math library in JIT'd kernels -------------===//
+///
+/// \file
+/// The math library's contract inside shaders: every function gives the
+/// same bits in a JIT-compiled, vectorized pixel kernel (vector body and
+/// scalar remainder, exact mode) as the same source compiled
+/// natively as scalar C (tools/shaderjit-ulp/Library.c), on arguments over
+/// every exponent and the special values. A specialization that splits
+/// inside pow gives the original's bits.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Library.h"
+
+#include "shaderjit/Engine.h"
+#include "shaderjit/Shader.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+using namespace shaderjit;
+
+namespace {
+
+/// Per-pixel arguments: x = depth * nx, y = ny * nz, computed in double from
+/// float inputs, in the shader and here alike.
+const char *ArgsSource =
+    "  double x = depth * surface_normal.x;\n"
+    "  double y = surface_normal.y * surface_normal.z;\n";
+
+double argX(const PixelSpan &S, size_t K) {
+  return double(S.Depth[K]) * double(S.NormalX[K]);
+}
+double argY(const PixelSpan &S, size_t K) {
+  return double(S.NormalY[K]) * double(S.NormalZ[K]);
+}
+
+/// A span whose floats cover every exponent (including subnormals), both
+/// signs, and the special values, with a length that is not a multiple of
+/// any vector width.
+PixelSpan argumentSpan(size_t N) {
+  std::mt19937_64 Rng(20261216);
+  auto RandomFloat = [&] {
+    uint32_t Bits = uint32_t(Rng());
+    uint32_t Exp = Bits >> 24; // 0..255: subnormals to infinities
+    Exp = Exp == 255 ? 254 : Exp;
+    float F;
+    uint32_t U = (Bits & 0x80000000u) | (Exp << 23) | (Bits & 0x7fffffu);
+    std::memcpy(&F, &U, 4);
+    return F;
+  };
+  const float Special[] = {0.0f,
+                           -0.0f,
+                           1.0f,
+                           -1.0f,
+                           0.5f,
+                           2.0f,
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::denorm_min(),
+                           std::numeric_limits<float>::max(),
+                           1.5707964f,
+                           3.1415927f};
+  PixelSpan S;
+  for (size_t K = 0; K < N; ++K) {
+    float V[4];
+    for (float &F : V)
+      F = K < 13 * 13 ? 0 : RandomFloat();
+    if (K < 13 * 13) {
+      // Every pair of special values as (x, y), with the other factor 1.
+      V[0] = Special[K / 13];
+      V[1] = 1.0f;
+      V[2] = Special[K % 13];
+      V[3] = 1.0f;
+    } else if (K % 3 == 0) {
+      // Moderate arguments, where shaders live.
+      std::uniform_real_distribution<float> D(-8.0f, 8.0f);
+      V[0] = D(Rng);
+      V[1] = 1.0f;
+      V[2] = D(Rng);
+    }
+    S.I.push_back(int32_t(K % 640));
+    S.J.push_back(int32_t(K / 640));
+    S.Depth.push_back(V[0]);
+    S.NormalX.push_back(V[1]);
+    S.NormalY.push_back(V[2]);
+    S.NormalZ.push_back(V[3]);
+    S.PixelIndex.push_back(uint32_t(K));
+  }
+  return S;
+}
+
+struct Case {
+  const char *Name;
+  const char *Call;
+  double (*Native)(double, double);
+};
+
+double nExp(double X, double) { return ulp_sj_exp(X); }
+double nLog(double X, double) { return ulp_sj_log(X); }
+double nPow(double X, double Y) { return ulp_sj_pow(X, Y); }
+double nSin(double X, double) { return ulp_sj_sin(X); }
+double nCos(double X, double) { return ulp_sj_cos(X); }
+double nTan(double X, double) { return ulp_sj_tan(X); }
+double nAsin(double X, double) { return ulp_sj_asin(X); }
+double nAcos(double X, double) { return ulp_sj_acos(X); }
+double nAtan(double X, double) { return ulp_sj_atan(X); }
+double nAtan2(double X, double Y) { return ulp_sj_atan2(X, Y); }
+
+const Case Cases[] = {
+    {"exp", "exp(x)", nExp},       {"log", "log(x)", nLog},
+    {"pow", "pow(x, y)", nPow},    {"sin", "sin(x)", nSin},
+    {"cos", "cos(x)", nCos},       {"tan", "tan(x)", nTan},
+    {"asin", "asin(x)", nAsin},    {"acos", "acos(x)", nAcos},
+    {"atan", "atan(x)", nAtan},    {"atan2", "atan2(x, y)", nAtan2},
+};
+
+std::string shaderFor(const Case &C) {
+  return std::string("void Math(int i, int j, Vec eye_position, "
+                     "Vec surface_normal, Flt depth, Matrix view_inverse, "
+                     "Matrix model_inverse, Matrix shade_inverse, "
+                     "PImageStruct dib, double s) {\n") +
+         ArgsSource + "  double r = " + C.Call +
+         ";\n  SetPixelColor(i, j, vec(r, x, s), dib);\n}\n";
+}
+
+bool sameBits(double A, double B) { return std::memcmp(&A, &B, 8) == 0; }
+
+class MathKernelTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(MathKernelTest, JITVectorKernelMatchesNativeScalarBitForBit) {
+  const Case &C = GetParam();
+  auto S = Shader::compileSource(shaderFor(C), std::string(C.Name) + ".c");
+  ASSERT_TRUE(S) << S.message();
+  KernelConfig Config;
+  Config.DoubleOutput = true;
+  auto K = compileOriginal(**S, Config);
+  ASSERT_TRUE(K) << K.message();
+  PixelSpan Span = argumentSpan(20011);
+  ColourPlanes Out;
+  ASSERT_TRUE((*K)->run(Span, makeUniforms(ObjectGeometry(), {1.0}), Out));
+  unsigned Bad = 0;
+  for (size_t P = 0; P < Span.size(); ++P) {
+    double X = argX(Span, P), Y = argY(Span, P);
+    ASSERT_TRUE(sameBits(Out.G[P], X)) << "argument differs at pixel " << P;
+    double Want = C.Native(X, Y);
+    if (!sameBits(Out.R[P], Want) && ++Bad <= 5)
+      ADD_FAILURE() << C.Name << "(" << std::hexfloat << X << ", " << Y
+                    << "): kernel " << Out.R[P] << ", native " << Want;
+  }
+  EXPECT_EQ(Bad, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Library, MathKernelTest, ::testing::ValuesIn(Cases),
+                         [](const auto &Info) {
+                           return std::string(Info.param.Name);
+                         });
+
+/// pow split by the specializer: the reader computes only the exp part from
+/// the cached logarithm, and still gives the original's bits.
+TEST(MathKernelSplitTest, PowSpecializedOnItsExponentMatchesOriginal) {
+  const char *Source =
+      "#pragma shaderjit param e default(20) range(1, 200)\n"
+      "void P(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,"
+      " Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,"
+      " PImageStruct dib, double e) {\n"
+      "  double x = depth * surface_normal.x;\n"
+      "  double r = pow(x, e);\n"
+      "  SetPixelColor(i, j, vec(r, r, r), dib);\n}\n";
+  auto S = Shader::compileSource(Source, "p.c");
+  ASSERT_TRUE(S) << S.message();
+  SpecializeOptions Opts;
+  Opts.Kernel.DoubleOutput = true;
+  auto Sp = specialize(**S, {"e"}, Opts);
+  ASSERT_TRUE(Sp) << Sp.message();
+  EXPECT_FALSE((*Sp)->info().ReaderIsOriginal) << (*Sp)->info().Reason;
+  auto K = compileOriginal(**S, Opts.Kernel);
+  ASSERT_TRUE(K) << K.message();
+  PixelSpan Span = argumentSpan(5003);
+  CacheBuffer Cache = (*Sp)->allocateCache(Span.size());
+  ASSERT_TRUE((*Sp)->runLoader(
+      Span, makeUniforms(ObjectGeometry(), {20.0}), Cache));
+  for (double E : {20.0, 1.0, 0.0, -3.0, 2.5, 199.0, 1e300, -0.0,
+                   std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::quiet_NaN()}) {
+    std::vector<double> U = makeUniforms(ObjectGeometry(), {E});
+    ColourPlanes Want, Got;
+    ASSERT_TRUE((*K)->run(Span, U, Want));
+    ASSERT_TRUE((*Sp)->runReader(Span, U, Cache, Got));
+    ASSERT_EQ(std::memcmp(Want.R.data(), Got.R.data(), Span.size() * 8), 0)
+        << "exponent " << E;
+  }
+}
+
+} // namespace
+
+namespace {
+
+/// The paper's example, inside pow: Phong's reader on `specular` computes
+/// exp(specular * log(n_dot_h)) from the cached logarithm and calls nothing.
+TEST(MathKernelSplitTest, PhongSpecularReaderCallsNoPow) {
+  auto S = Shader::compileSource(*Shader::shippedSource("phong"), "phong.c");
+  ASSERT_TRUE(S) << S.message();
+  SpecializeOptions Opts;
+  Opts.KeepIR = true;
+  auto Sp = specialize(**S, {"specular"}, Opts);
+  ASSERT_TRUE(Sp) << Sp.message();
+  const SpecializationInfo &Info = (*Sp)->info();
+  ASSERT_FALSE(Info.ReaderIsOriginal || Info.Unspecialized) << Info.Reason;
+  EXPECT_EQ(Info.ReaderIR.find("pow"), std::string::npos);
+  EXPECT_EQ(Info.ReaderIR.find("call "), std::string::npos);
+  // The loader computes the logarithm; the reader reads it.
+  EXPECT_NE(Info.LoaderIR.find("store double"), std::string::npos);
+  EXPECT_EQ(Info.BytesPerPixel, 32u);
+}
+
+} // namespace
