@@ -83,21 +83,26 @@ public:
   /// The process's engine, created on first use.
   static llvm::Expected<JITEngine &> get();
 
-  /// Optimizes M (O3, host CPU; vector math in fast mode), compiles it to an
-  /// object, links that into a JITDylib of its own and returns the
-  /// addresses of Names. Thread-safe.
+  /// Optimizes M (O3, host CPU; contraction in fast mode), compiles it to
+  /// objects (one per name, in parallel), links them into a JITDylib of its
+  /// own and returns the addresses of Names. Thread-safe.
   llvm::Expected<std::unique_ptr<CompiledModule>>
   compile(std::unique_ptr<llvm::Module> M,
           std::unique_ptr<llvm::LLVMContext> Ctx,
           const std::vector<std::string> &Names, MathMode Mode);
 
-  /// Links a relocatable object produced by compile() (possibly by another
-  /// process with the same target) and returns the addresses of Names.
+  /// Links the objects produced by compile() (CompiledModule::objectCode(),
+  /// possibly from another process with the same target) and returns the
+  /// addresses of Names.
   llvm::Expected<std::unique_ptr<CompiledModule>>
   loadObject(const std::string &Object, const std::vector<std::string> &Names);
 
   /// Runs the O3 pipeline the JIT uses, without compiling (for --emit-llvm).
   void optimize(llvm::Module &M, MathMode Mode);
+
+  /// Optimizes M and generates a relocatable object of it.
+  llvm::Expected<std::string> emitObject(llvm::Module &M, MathMode Mode,
+                                         double &OptimizeSeconds);
 
   /// Prepares M for this JIT's target (triple, data layout, CPU).
   void configureModule(llvm::Module &M);

@@ -14,6 +14,10 @@
 ///    own (so names never clash and dropping a kernel frees its code). The
 ///    object is kept: the disk cache stores it and loadObject links it again
 ///    in a later process.
+/// 3. A module of several kernels (a loader and its reader) is cut into one
+///    module per kernel, each in a context of its own, optimized and
+///    generated on a thread of its own: the cold latency of a
+///    specialization is that of its larger kernel, not of both.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -21,6 +25,8 @@
 #include "Frontend/AnalysisManagers.h"
 
 #include "llvm/ADT/ScopeExit.h"
+#include "llvm/Bitcode/BitcodeReader.h"
+#include "llvm/Bitcode/BitcodeWriter.h"
 #include "llvm/ExecutionEngine/Orc/ExecutionUtils.h"
 #include "llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h"
 #include "llvm/ExecutionEngine/Orc/LLJIT.h"
@@ -41,6 +47,7 @@
 #include <cstring>
 #include <math.h>
 #include <mutex>
+#include <thread>
 
 using namespace llvm;
 
@@ -85,6 +92,33 @@ std::vector<std::pair<const char *, void *>> allowList() {
 }
 
 std::atomic<uint64_t> ModuleCounter{0};
+
+/// Several relocatable objects as one blob (for the disk cache): each as a
+/// decimal length, a newline, and its bytes.
+std::string packObjects(const std::vector<std::string> &Objects) {
+  std::string Blob;
+  for (const std::string &O : Objects)
+    Blob += std::to_string(O.size()) + "\n" + O;
+  return Blob;
+}
+
+Expected<std::vector<std::string>> unpackObjects(StringRef Blob) {
+  std::vector<std::string> Objects;
+  while (!Blob.empty()) {
+    size_t NL = Blob.find('\n');
+    unsigned long long Size = 0;
+    if (NL == StringRef::npos || Blob.take_front(NL).getAsInteger(10, Size) ||
+        Size > Blob.size() - NL - 1)
+      return createStringError(inconvertibleErrorCode(),
+                               "malformed kernel object blob");
+    Objects.push_back(Blob.substr(NL + 1, Size).str());
+    Blob = Blob.drop_front(NL + 1 + Size);
+  }
+  if (Objects.empty())
+    return createStringError(inconvertibleErrorCode(),
+                             "empty kernel object blob");
+  return Objects;
+}
 
 } // namespace
 
@@ -209,6 +243,33 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
   MPM.run(M, AM.MAM);
 }
 
+Expected<std::string> JITEngine::emitObject(Module &M, MathMode Mode,
+                                            double &OptimizeSeconds) {
+  auto T0 = std::chrono::steady_clock::now();
+  optimize(M, Mode);
+  // Name the offending symbol up front; linking would fail on it anyway.
+  std::vector<std::string> Allowed = allowedSymbols();
+  for (Function &F : M)
+    if (F.isDeclaration() && !F.isIntrinsic() && !F.use_empty() &&
+        std::find(Allowed.begin(), Allowed.end(), F.getName().str()) ==
+            Allowed.end())
+      return createStringError(inconvertibleErrorCode(),
+                               "JIT'd code calls '" + F.getName().str() +
+                                   "', which is not an allowed host symbol");
+  OptimizeSeconds = secondsSince(T0);
+  auto TM = P->JTMB.createTargetMachine();
+  if (!TM)
+    return TM.takeError();
+  SmallVector<char, 0> Buffer;
+  raw_svector_ostream OS(Buffer);
+  legacy::PassManager PM;
+  if ((*TM)->addPassesToEmitFile(PM, OS, nullptr, CodeGenFileType::ObjectFile))
+    return createStringError(inconvertibleErrorCode(),
+                             "the target cannot emit objects");
+  PM.run(M);
+  return std::string(Buffer.begin(), Buffer.end());
+}
+
 Expected<std::unique_ptr<CompiledModule>>
 JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
                    const std::vector<std::string> &Names, MathMode Mode) {
@@ -223,39 +284,78 @@ JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
       return createStringError(inconvertibleErrorCode(),
                                "internal error: no function '" + N + "'");
   auto T0 = std::chrono::steady_clock::now();
-  optimize(*M, Mode);
-  // Name the offending symbol up front; linking would fail on it anyway.
-  std::vector<std::string> Allowed = allowedSymbols();
-  for (Function &F : *M)
-    if (F.isDeclaration() && !F.isIntrinsic() && !F.use_empty() &&
-        std::find(Allowed.begin(), Allowed.end(), F.getName().str()) ==
-            Allowed.end())
-      return createStringError(inconvertibleErrorCode(),
-                               "JIT'd code calls '" + F.getName().str() +
-                                   "', which is not an allowed host symbol");
-  double Optimize = secondsSince(T0);
-
-  auto T1 = std::chrono::steady_clock::now();
-  auto TM = P->JTMB.createTargetMachine();
-  if (!TM)
-    return TM.takeError();
-  SmallVector<char, 0> Buffer;
-  {
-    raw_svector_ostream OS(Buffer);
-    legacy::PassManager PM;
-    if ((*TM)->addPassesToEmitFile(PM, OS, nullptr,
-                                   CodeGenFileType::ObjectFile))
-      return createStringError(inconvertibleErrorCode(),
-                               "the target cannot emit objects");
-    PM.run(*M);
+  // Kernels after the first go to modules of their own, each in its own
+  // context (a context is single-threaded), optimized and generated on
+  // threads of their own: a loader and its reader compile side by side.
+  std::vector<std::unique_ptr<LLVMContext>> Ctxs;
+  std::vector<std::unique_ptr<Module>> Parts;
+  if (Names.size() > 1) {
+    SmallVector<char, 0> Bitcode;
+    {
+      raw_svector_ostream OS(Bitcode);
+      WriteBitcodeToFile(*M, OS);
+    }
+    for (size_t K = 1; K < Names.size(); ++K) {
+      Ctxs.push_back(std::make_unique<LLVMContext>());
+      auto Part = parseBitcodeFile(
+          MemoryBufferRef(StringRef(Bitcode.data(), Bitcode.size()), "part"),
+          *Ctxs.back());
+      if (!Part)
+        return Part.takeError();
+      Parts.push_back(std::move(*Part));
+    }
   }
+  // Module K keeps kernel K alone, and everything else internal (the shade
+  // function itself is inlined into the kernels): dead-code elimination in
+  // the pipeline drops what only the others used, and no symbol is defined
+  // twice.
+  auto KeepOnly = [&](Module &Mod, size_t Keep) {
+    for (size_t K = 0; K < Names.size(); ++K)
+      if (K != Keep)
+        Mod.getFunction(Names[K])->eraseFromParent();
+    for (GlobalValue &G : Mod.global_values())
+      if (!G.isDeclaration() && G.getName() != Names[Keep])
+        G.setLinkage(GlobalValue::InternalLinkage);
+  };
+  KeepOnly(*M, 0);
+  for (size_t K = 1; K < Names.size(); ++K)
+    KeepOnly(*Parts[K - 1], K);
+
+  std::vector<Expected<std::string>> Objects;
+  std::vector<double> OptimizeSeconds(Names.size(), 0);
+  for (size_t K = 0; K < Names.size(); ++K)
+    Objects.emplace_back(std::string());
+  std::vector<std::thread> Threads;
+  for (size_t K = 1; K < Names.size(); ++K)
+    Threads.emplace_back([&, K] {
+      Objects[K] = emitObject(*Parts[K - 1], Mode, OptimizeSeconds[K]);
+      Parts[K - 1].reset();
+    });
+  Objects[0] = emitObject(*M, Mode, OptimizeSeconds[0]);
+  for (std::thread &T : Threads)
+    T.join();
+  Parts.clear();
+  Ctxs.clear();
   M.reset();
   Ctx.reset();
-  auto CM = loadObject(std::string(Buffer.begin(), Buffer.end()), Names);
+
+  std::vector<std::string> Code;
+  Error Failure = Error::success();
+  for (Expected<std::string> &O : Objects) {
+    if (!O)
+      Failure = joinErrors(std::move(Failure), O.takeError());
+    else
+      Code.push_back(std::move(*O));
+  }
+  if (Failure)
+    return std::move(Failure);
+  double Optimize =
+      *std::max_element(OptimizeSeconds.begin(), OptimizeSeconds.end());
+  auto CM = loadObject(packObjects(Code), Names);
   if (!CM)
     return CM.takeError();
   (*CM)->Timings.Optimize = Optimize;
-  (*CM)->Timings.Link = secondsSince(T1);
+  (*CM)->Timings.Link = secondsSince(T0) - Optimize;
   return CM;
 }
 
@@ -271,9 +371,13 @@ JITEngine::loadObject(const std::string &Object,
     return JD.takeError();
   I->Dylib = &*JD;
   auto CM = std::make_unique<CompiledModule>(std::move(I));
-  if (Error E = P->J->addObjectFile(
-          *JD, MemoryBuffer::getMemBufferCopy(Object, "<shaderjit kernels>")))
-    return std::move(E);
+  Expected<std::vector<std::string>> Objects = unpackObjects(Object);
+  if (!Objects)
+    return Objects.takeError();
+  for (const std::string &O : *Objects)
+    if (Error E = P->J->addObjectFile(
+            *JD, MemoryBuffer::getMemBufferCopy(O, "<shaderjit kernels>")))
+      return std::move(E);
   for (const std::string &N : Names) {
     auto Addr = P->J->lookup(*JD, N);
     if (!Addr)

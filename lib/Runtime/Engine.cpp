@@ -39,7 +39,8 @@ namespace shaderjit {
 
 namespace {
 
-constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '3'};
+// Format 4: the object blob holds one object per kernel (JITEngine).
+constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '4'};
 
 double secondsSince(std::chrono::steady_clock::time_point T0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)

@@ -395,7 +395,11 @@ public:
     mpfr_inits2(kPrecision, exact_, tmp_, (mpfr_ptr)0);
     mpfr_inits2(53, mx_, my_, (mpfr_ptr)0);
   }
-  ~Evaluator() { mpfr_clears(exact_, tmp_, mx_, my_, (mpfr_ptr)0); }
+  ~Evaluator() {
+    mpfr_clears(exact_, tmp_, mx_, my_, (mpfr_ptr)0);
+    // MPFR keeps constants (pi, log 2) per thread; free this thread's.
+    mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE);
+  }
 
   void run(const Function &f, double x, double y, uint64_t index, bool fixed,
            Stats &st) {

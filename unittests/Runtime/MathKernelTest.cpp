@@ -21,6 +21,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <xmmintrin.h>
 
 using namespace shaderjit;
 
@@ -217,6 +218,35 @@ TEST(MathKernelSplitTest, PhongSpecularReaderCallsNoPow) {
   // The loader computes the logarithm; the reader reads it.
   EXPECT_NE(Info.LoaderIR.find("store double"), std::string::npos);
   EXPECT_EQ(Info.BytesPerPixel, 32u);
+}
+
+} // namespace
+
+namespace {
+
+/// Kernels keep subnormals whatever floating-point environment the calling
+/// thread (or a pool thread) was left in: a library that sets flush-to-zero
+/// and denormals-are-zero must not change a shader's bits.
+TEST(MathKernelEnvironmentTest, FlushToZeroOnTheCallingThreadChangesNothing) {
+  auto S = Shader::compileSource(shaderFor(Cases[2]), "pow.c"); // pow
+  ASSERT_TRUE(S) << S.message();
+  KernelConfig Config;
+  Config.DoubleOutput = true;
+  auto K = compileOriginal(**S, Config);
+  ASSERT_TRUE(K) << K.message();
+  PixelSpan Span = argumentSpan(3001); // one chunk: runs on this thread
+  std::vector<double> U = makeUniforms(ObjectGeometry(), {1.0});
+  ColourPlanes Want, Got;
+  ASSERT_TRUE((*K)->run(Span, U, Want));
+  unsigned Saved = _mm_getcsr();
+  _mm_setcsr(Saved | 0x8040); // FTZ | DAZ
+  bool Ran = bool((*K)->run(Span, U, Got));
+  unsigned After = _mm_getcsr();
+  _mm_setcsr(Saved);
+  ASSERT_TRUE(Ran);
+  EXPECT_EQ(After, Saved | 0x8040) << "the caller's environment is restored";
+  EXPECT_EQ(std::memcmp(Want.R.data(), Got.R.data(), Span.size() * 8), 0);
+  EXPECT_EQ(std::memcmp(Want.G.data(), Got.G.data(), Span.size() * 8), 0);
 }
 
 } // namespace
