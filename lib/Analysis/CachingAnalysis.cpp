@@ -2,8 +2,8 @@
 ///
 /// \file
 /// Classifies a shade function's instructions for a parameter set P (the
-/// paper's section 3.2; DESIGN.md section 5). A backward walk from the return
-/// finds what the cache reader needs:
+/// paper's section 3.2; docs/specialization.md). A backward walk from the
+/// return finds what the cache reader needs:
 ///
 /// 1. Seeds: the return instruction and any side effect are reader-live.
 /// 2. For a reader-live instruction, its block must be reached correctly, so

@@ -1,8 +1,8 @@
 //===- Analysis/CachingAnalysis.h - Static, cache, uniform, dynamic -*- C++ -*-===//
 ///
 /// \file
-/// The caching analysis of the paper's section 3.2 in SSA form (DESIGN.md
-/// section 5): every instruction of a shade function is
+/// The caching analysis of the paper's section 3.2 in SSA form
+/// (docs/specialization.md): every instruction of a shade function is
 ///  - Dynamic: computed by the cache reader (dependent on P, or independent
 ///    but recomputed there because caching it is impossible or no cheaper);
 ///  - Cache: independent and varying per pixel, with a reader user; the

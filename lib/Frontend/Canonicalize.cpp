@@ -2,7 +2,7 @@
 ///
 /// \file
 /// Turns the module clang emitted into the canonical form the specializer
-/// analyses (DESIGN.md section 3; the layout is in ShadeABI.h):
+/// analyses (docs/architecture.md; the layout is in ShadeABI.h):
 ///
 /// 1. Under the x86-64 C ABI the shader receives Vec and Matrix by `byval`
 ///    pointer. A wrapper `sj.shade` takes every standard input and control

@@ -1,7 +1,7 @@
 //===- DialectChecker.cpp - Enforce the shader dialect on the AST ---------===//
 ///
 /// \file
-/// Checks a parsed shader against the dialect of DESIGN.md section 4 (the
+/// Checks a parsed shader against the dialect of docs/dialect.md (the
 /// paper's section 2.2) and reads the control-parameter metadata.
 ///
 /// 1. `#pragma shaderjit param NAME default(V) range(LO, HI)` is lexed by a

@@ -36,7 +36,7 @@ struct ShaderInterface {
   std::vector<ParamInfo> Params;
 };
 
-/// The AST consumer that enforces the dialect (DESIGN.md section 4) and reads
+/// The AST consumer that enforces the dialect (docs/dialect.md) and reads
 /// `#pragma shaderjit param` metadata; it registers the pragma handler with
 /// CI's preprocessor. Violations are reported through CI's diagnostics.
 std::unique_ptr<clang::ASTConsumer>

@@ -6,8 +6,8 @@
 /// that differ from V0 on P only), specialize on P, run the loader with V0
 /// and the reader with each V1 on every object's pixels of a small G-buffer,
 /// and compare the double colour planes bit for bit (memcmp, so NaNs compare
-/// by bit pattern) with the unspecialized shader run with V1 (DESIGN.md
-/// section 5). Cases are written into and read back from a comment header
+/// by bit pattern) with the unspecialized shader run with V1
+/// (docs/specialization.md). Cases are written into and read back from a comment header
 /// (`@fuzz` lines) so that a saved shader replays exactly.
 ///
 //===----------------------------------------------------------------------===//

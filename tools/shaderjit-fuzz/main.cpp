@@ -6,7 +6,7 @@
 /// every single control parameter and a few random parameter sets: the
 /// loader run with values V0 then the reader with V1 must give the original
 /// shader's colours with V1 bit for bit on every pixel of the default
-/// scene's G-buffer (DESIGN.md section 5). A failing case is reduced and
+/// scene's G-buffer (docs/specialization.md). A failing case is reduced and
 /// written to DIR/failure-SEED.c with the case in a comment header, which
 /// `shaderjit-fuzz --replay FILE` runs again.
 ///

@@ -137,7 +137,7 @@ const std::map<std::string, std::vector<PaperThreshold>> PaperThresholds = {
 const std::map<std::string, std::pair<double, double>> PaperRange = {
     {"phong", {1.4, 7.4}}, {"texture", {1.0, 97.0}}};
 
-// Targets of the performance model (DESIGN.md section 6).
+// Targets of the performance model (bench/README.md).
 constexpr double FloorTarget = 2.0;        // reader time / memory floor
 constexpr double LoaderTarget = 1.5;       // loader time / original time
 constexpr double ColdTargetMs = 50;        // fresh engine, no disk

@@ -2,7 +2,7 @@
 ///
 /// \file
 /// One test per rule of lib/Analysis/CachingAnalysis.cpp (the paper's
-/// section 3.2; DESIGN.md section 5): what is Cache (step 3), what the
+/// section 3.2; docs/specialization.md): what is Cache (step 3), what the
 /// reader recomputes instead (3a-3d), speculation out of dependent control,
 /// uniform hoisting, maximality and the paper's footnote 1, and the final
 /// Uniform/Static split (step 4).

@@ -1,6 +1,6 @@
 //===- BitExactTest.cpp - Loader then reader equals the original ----------===//
 ///
-/// The invariant of DESIGN.md section 5 on real pixels: for every shipped
+/// The invariant of docs/specialization.md on real pixels: for every shipped
 /// shader, every single parameter and random parameter sets, the loader run
 /// with values V0 and the reader with values V1 give the original shader's
 /// colours with V1, bit for bit, on every pixel of the default scene.

@@ -6,7 +6,7 @@
 /// exactly the cache values, where they are defined or at their speculation
 /// anchor; the reader keeps no static code and loads the cache values where
 /// they were defined; branches the reader needs appear in both. Then the
-/// invariant of DESIGN.md section 5 on small functions with branches and
+/// invariant of docs/specialization.md on small functions with branches and
 /// loops, run with shaderjit's JIT: loader-then-reader gives the original's
 /// result bit for bit, whatever the loader's and the reader's values of P.
 ///
