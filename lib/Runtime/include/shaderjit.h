@@ -133,14 +133,23 @@ SJ_LIB double sj_fade(double t) {
 }
 SJ_LIB double sj_lerp(double t, double a, double b) { return a + t * (b - a); }
 SJ_LIB double sj_grad(int hash, double x, double y, double z) {
-  /* Selects only: h == 12 || h == 14 would become a switch, which stops
-   * the loop vectorizer; (h | 2) == 14 is the same test. */
+  /* Perlin's gradient: u + v with u in {x, y}, v in {y, x, z}, each negated
+   * by a bit of the hash. Chosen and negated on the bits, with integer masks:
+   * a select of doubles is a branch in scalar x86 code (mispredicted half
+   * the time on a hash), and h == 12 || h == 14 would become a switch, which
+   * stops the loop vectorizer ((h | 2) == 14 is the same test). The values
+   * are those of the plain form: a negation flips the sign bit. */
   int h = hash & 15;
-  double u = h < 8 ? x : y;
-  double xz = (h | 2) == 14 ? x : z;
-  double v = h < 4 ? y : xz;
-  double nu = -u, nv = -v;
-  return ((h & 1) == 0 ? u : nu) + ((h & 2) == 0 ? v : nv);
+  sjm_u64 bx = sjm_bits(x), by = sjm_bits(y), bz = sjm_bits(z);
+  sjm_u64 take_x = 0 - (sjm_u64)(h < 8);
+  sjm_u64 take_y = 0 - (sjm_u64)(h < 4);
+  sjm_u64 take_xz = 0 - (sjm_u64)((h | 2) == 14);
+  sjm_u64 bu = (bx & take_x) | (by & ~take_x);
+  sjm_u64 bxz = (bx & take_xz) | (bz & ~take_xz);
+  sjm_u64 bv = (by & take_y) | (bxz & ~take_y);
+  double u = sjm_double(bu ^ ((sjm_u64)(h & 1) << 63));
+  double v = sjm_double(bv ^ ((sjm_u64)((h >> 1) & 1) << 63));
+  return u + v;
 }
 
 /* Lattice coordinate modulo 256, wrapped in double so that huge, infinite or
