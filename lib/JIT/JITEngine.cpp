@@ -9,9 +9,8 @@
 /// 2. Each compile optimizes its module with the O3 pipeline (loop and SLP
 ///    vectorization on; in fast mode with contraction allowed; the math
 ///    library is the shader's own IR in both modes, so no vector library is
-///    registered), then
-///    generates a relocatable object and links it into a JITDylib of its
-///    own (so names never clash and dropping a kernel frees its code). The
+///    registered), then generates a relocatable object and links it into a
+///    JITDylib of its own (so names never clash and dropping a kernel frees its code). The
 ///    object is kept: the disk cache stores it and loadObject links it again
 ///    in a later process.
 /// 3. A module of several kernels (a loader and its reader) is cut into one
@@ -102,8 +101,9 @@ std::string packObjects(const std::vector<std::string> &Objects) {
   return Blob;
 }
 
-Expected<std::vector<std::string>> unpackObjects(StringRef Blob) {
-  std::vector<std::string> Objects;
+/// The objects of a blob packObjects wrote, as views into it.
+Expected<std::vector<StringRef>> unpackObjects(StringRef Blob) {
+  std::vector<StringRef> Objects;
   while (!Blob.empty()) {
     size_t NL = Blob.find('\n');
     unsigned long long Size = 0;
@@ -111,7 +111,7 @@ Expected<std::vector<std::string>> unpackObjects(StringRef Blob) {
         Size > Blob.size() - NL - 1)
       return createStringError(inconvertibleErrorCode(),
                                "malformed kernel object blob");
-    Objects.push_back(Blob.substr(NL + 1, Size).str());
+    Objects.push_back(Blob.substr(NL + 1, Size));
     Blob = Blob.drop_front(NL + 1 + Size);
   }
   if (Objects.empty())
@@ -371,10 +371,10 @@ JITEngine::loadObject(const std::string &Object,
     return JD.takeError();
   I->Dylib = &*JD;
   auto CM = std::make_unique<CompiledModule>(std::move(I));
-  Expected<std::vector<std::string>> Objects = unpackObjects(Object);
+  Expected<std::vector<StringRef>> Objects = unpackObjects(Object);
   if (!Objects)
     return Objects.takeError();
-  for (const std::string &O : *Objects)
+  for (StringRef O : *Objects)
     if (Error E = P->J->addObjectFile(
             *JD, MemoryBuffer::getMemBufferCopy(O, "<shaderjit kernels>")))
       return std::move(E);

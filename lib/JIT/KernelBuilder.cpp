@@ -18,8 +18,8 @@
 ///    budget the kernel reports through KernelArgs::Status and returns.
 /// 5. The pixel loop asks the vectorizer to fold its tail into masked
 ///    vector iterations: with the math library inlined, a scalar remainder
-///    loop would be a second copy of the whole shader, and generating it
-///    costs a fifth of a cold specialization (bench, latency table).
+///    loop would be a second copy of the whole shader, generated on every
+///    cold specialization.
 ///
 //===----------------------------------------------------------------------===//
 

@@ -27,7 +27,3 @@ add_executable(shaderjit-ulp main.cpp)
 target_include_directories(shaderjit-ulp PRIVATE ${MPFR_INCLUDE_DIR})
 target_link_libraries(shaderjit-ulp PRIVATE shaderjitMathNative
   ${MPFR_LIBRARY} ${GMP_LIBRARY} Threads::Threads m)
-
-# The functions measured; unittests/Math makes a test of each.
-set_property(GLOBAL PROPERTY SHADERJIT_ULP_FUNCTIONS
-  exp log pow sin cos tan asin acos atan atan2)

@@ -114,16 +114,14 @@ TEST(FrontendTest, CanonicalFormIsScalarSSAWithPureCallsOnly) {
     EXPECT_FALSE(llvm::isa<llvm::AllocaInst>(I)) << "not promoted to SSA";
     EXPECT_FALSE(llvm::isa<llvm::StoreInst>(I));
     if (auto *II = llvm::dyn_cast<llvm::IntrinsicInst>(&I)) {
-      llvm::Intrinsic::ID ID = II->getIntrinsicID();
-      EXPECT_TRUE(ID == llvm::Intrinsic::sqrt || ID == llvm::Intrinsic::fabs ||
-                  ID == llvm::Intrinsic::floor || ID == llvm::Intrinsic::ceil ||
-                  ID == llvm::Intrinsic::trunc || ID == llvm::Intrinsic::rint ||
-                  ID == llvm::Intrinsic::minnum ||
-                  ID == llvm::Intrinsic::maxnum ||
-                  ID == llvm::Intrinsic::copysign ||
-                  ID == llvm::Intrinsic::fptosi_sat ||
-                  ID == llvm::Intrinsic::fptoui_sat)
-          << "not an exact intrinsic: " << II->getCalledFunction()->getName().str();
+      namespace In = llvm::Intrinsic;
+      static const In::ID Exact[] = {
+          In::sqrt,     In::fabs,       In::floor,     In::ceil,
+          In::trunc,    In::rint,       In::minnum,    In::maxnum,
+          In::copysign, In::fptosi_sat, In::fptoui_sat};
+      EXPECT_TRUE(llvm::is_contained(Exact, II->getIntrinsicID()))
+          << "not an exact intrinsic: "
+          << II->getCalledFunction()->getName().str();
     } else {
       EXPECT_FALSE(llvm::isa<llvm::CallBase>(I)) << "non-intrinsic call";
     }

@@ -121,12 +121,13 @@ const Case Cases[] = {
     {"atan", "atan(x)", nAtan},    {"atan2", "atan2(x, y)", nAtan2},
 };
 
-std::string shaderFor(const Case &C) {
+/// A shader whose red is Call on the arguments x, y and the parameter s.
+std::string shaderFor(const std::string &Call) {
   return std::string("void Math(int i, int j, Vec eye_position, "
                      "Vec surface_normal, Flt depth, Matrix view_inverse, "
                      "Matrix model_inverse, Matrix shade_inverse, "
                      "PImageStruct dib, double s) {\n") +
-         ArgsSource + "  double r = " + C.Call +
+         ArgsSource + "  double r = " + Call +
          ";\n  SetPixelColor(i, j, vec(r, x, s), dib);\n}\n";
 }
 
@@ -136,7 +137,7 @@ class MathKernelTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(MathKernelTest, JITVectorKernelMatchesNativeScalarBitForBit) {
   const Case &C = GetParam();
-  auto S = Shader::compileSource(shaderFor(C), std::string(C.Name) + ".c");
+  auto S = Shader::compileSource(shaderFor(C.Call), std::string(C.Name) + ".c");
   ASSERT_TRUE(S) << S.message();
   KernelConfig Config;
   Config.DoubleOutput = true;
@@ -165,19 +166,11 @@ INSTANTIATE_TEST_SUITE_P(Library, MathKernelTest, ::testing::ValuesIn(Cases),
 /// pow split by the specializer: the reader computes only the exp part from
 /// the cached logarithm, and still gives the original's bits.
 TEST(MathKernelSplitTest, PowSpecializedOnItsExponentMatchesOriginal) {
-  const char *Source =
-      "#pragma shaderjit param e default(20) range(1, 200)\n"
-      "void P(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,"
-      " Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,"
-      " PImageStruct dib, double e) {\n"
-      "  double x = depth * surface_normal.x;\n"
-      "  double r = pow(x, e);\n"
-      "  SetPixelColor(i, j, vec(r, r, r), dib);\n}\n";
-  auto S = Shader::compileSource(Source, "p.c");
+  auto S = Shader::compileSource(shaderFor("pow(x, s)"), "p.c");
   ASSERT_TRUE(S) << S.message();
   SpecializeOptions Opts;
   Opts.Kernel.DoubleOutput = true;
-  auto Sp = specialize(**S, {"e"}, Opts);
+  auto Sp = specialize(**S, {"s"}, Opts);
   ASSERT_TRUE(Sp) << Sp.message();
   EXPECT_FALSE((*Sp)->info().ReaderIsOriginal) << (*Sp)->info().Reason;
   auto K = compileOriginal(**S, Opts.Kernel);
@@ -228,7 +221,7 @@ namespace {
 /// thread (or a pool thread) was left in: a library that sets flush-to-zero
 /// and denormals-are-zero must not change a shader's bits.
 TEST(MathKernelEnvironmentTest, FlushToZeroOnTheCallingThreadChangesNothing) {
-  auto S = Shader::compileSource(shaderFor(Cases[2]), "pow.c"); // pow
+  auto S = Shader::compileSource(shaderFor("pow(x, y)"), "pow.c");
   ASSERT_TRUE(S) << S.message();
   KernelConfig Config;
   Config.DoubleOutput = true;
