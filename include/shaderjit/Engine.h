@@ -36,6 +36,9 @@ struct KernelConfig {
 struct ColourPlanes {
   std::vector<double> R, G, B;  ///< DoubleOutput
   std::vector<float> Rf, Gf, Bf;  ///< float output
+  /// The loader run that wrote these planes (Specialization::runLoader);
+  /// 0 for planes no loader wrote.
+  uint64_t LoaderRun = 0;
   void resize(size_t N, bool Double);
 };
 
@@ -91,9 +94,17 @@ struct SpecializationInfo {
   std::vector<CacheSlotInfo> Slots;
   unsigned BytesPerPixel = 0;
   /// G-buffer bytes per pixel the reader reads (4 per used input among i,
-  /// j, depth and the three normal components): with BytesPerPixel and the
-  /// 12 output bytes, the reader's memory traffic.
+  /// j, depth and the three normal components): with BytesPerPixel and 4
+  /// bytes per channel it writes, the reader's memory traffic.
   unsigned ReaderInputBytes = 0;
+  /// The colour channels the reader writes (bit 0 red, 1 green, 2 blue):
+  /// those that depend on the parameter set. The others keep what the
+  /// loader wrote.
+  unsigned ReaderChannels = 0b111;
+  unsigned readerChannelCount() const {
+    return (ReaderChannels & 1) + (ReaderChannels >> 1 & 1) +
+           (ReaderChannels >> 2 & 1);
+  }
   /// True when splitting failed and the reader is the unspecialized shader
   /// (always correct, never faster); Reason says why.
   bool Unspecialized = false;
@@ -117,11 +128,24 @@ struct SpecializationInfo {
 /// Per-pixel cache storage: one plane per slot.
 struct CacheBuffer {
   size_t Pixels = 0;
+  /// The loader run that filled it; 0 before any.
+  uint64_t LoaderRun = 0;
   std::vector<std::vector<uint8_t>> Planes;
   std::vector<void *> Pointers;
 };
 
-/// A cache loader and cache reader for one parameter set.
+/// A cache loader and cache reader for one parameter set. The contract:
+///
+///   runLoader(Span, U0, Cache, Out)   Out = the colour at U0, whole
+///   runReader(Span, U1, Cache, Out)   Out = the colour at U1, in place
+///   runReader(Span, U2, Cache, Out)   ...
+///
+/// where U1, U2, ... differ from U0 only in the parameter set. The loader
+/// fills the cache and writes every channel; the reader updates only the
+/// channels that depend on the set (info().ReaderChannels) and leaves the
+/// others as the loader wrote them, so Out must be the planes of the
+/// cache's latest loader run. The reader refuses other planes, a cache
+/// no loader filled, and planes of an earlier loader run.
 class Specialization {
 public:
   virtual ~Specialization() = default;
@@ -132,16 +156,19 @@ public:
   /// As tryAllocateCache; an empty buffer (which the kernels refuse) on
   /// failure.
   CacheBuffer allocateCache(size_t N) const;
-  /// Fills Cache for Span with the values independent of the parameter set.
-  /// Fails on a cache not allocated for Span, or past the iteration budget.
+  /// Fills Cache for Span with the values independent of the parameter set
+  /// and shades Span into Out (resized to the span), every channel. Fails
+  /// on a cache not allocated for Span, or past the iteration budget.
   virtual Status runLoader(const PixelSpan &Span,
-                         const std::vector<double> &Uniforms,
-                         CacheBuffer &Cache) const = 0;
-  /// Shades Span from Cache; only the parameter set's values may differ from
-  /// the loader's run.
+                           const std::vector<double> &Uniforms,
+                           CacheBuffer &Cache, ColourPlanes &Out) const = 0;
+  /// Reshades Span from Cache into Out, the planes of the cache's latest
+  /// loader run, writing only info().ReaderChannels; only the parameter
+  /// set's values may differ from the loader's run.
   virtual Status runReader(const PixelSpan &Span,
-                         const std::vector<double> &Uniforms,
-                         const CacheBuffer &Cache, ColourPlanes &Out) const = 0;
+                           const std::vector<double> &Uniforms,
+                           const CacheBuffer &Cache,
+                           ColourPlanes &Out) const = 0;
 };
 
 struct SpecializeOptions {

@@ -55,21 +55,53 @@ struct SessionOptions {
   bool Asynchronous = true;
 };
 
+/// Which kernel shaded a frame.
+enum class FrameSource {
+  /// The unspecialized shader: no parameter set selected, or its
+  /// specialization still compiling.
+  Original,
+  /// The cache loader, which shades the first frame after a selection (and
+  /// after a change outside the set).
+  Loader,
+  /// The cache reader.
+  Reader,
+  /// The unspecialized shader, timed against the reader on the first
+  /// updates after the loader.
+  Measuring,
+  /// The unspecialized shader, because it measured faster on this object
+  /// than the reader.
+  OriginalFaster,
+};
+
+const char *frameSourceName(FrameSource S);
+
 /// What produced the last image update, and how long it took.
 struct FrameStats {
-  /// True when the reader shaded the frame; false when the unspecialized
-  /// shader did (no parameter set selected, or still compiling).
+  FrameSource Source = FrameSource::Original;
+  /// True when the specialization shaded the frame (loader or reader).
   bool Specialized = false;
   bool RanLoader = false;
   double LoaderSeconds = 0;
-  double ShadeSeconds = 0; ///< the reader's, or the original shader's
+  /// The shading's time: the reader's, the original shader's, or on a
+  /// loader frame the loader's.
+  double ShadeSeconds = 0;
   unsigned BytesPerPixel = 0;
   size_t Pixels = 0;
+  /// The reader's and the original shader's fastest times on this object
+  /// since the specialization was ready (0 until measured): what the
+  /// session's choice between them rests on.
+  double ReaderSeconds = 0, OriginalSeconds = 0;
+  /// True once the session has chosen between them for this selection
+  /// (Source is then Reader or OriginalFaster on every update).
+  bool Chosen = false;
 };
 
 /// The paper's driver loop (Figure 4) as an API: load a G-buffer, select an
-/// object, select a parameter set (the loader runs), set values (the reader
-/// runs; a change outside the set re-runs the loader), read the image.
+/// object, select a parameter set (the loader shades the next frame), set
+/// values (the reader runs; a change outside the set re-runs the loader),
+/// read the image. The first updates after the loader also time the
+/// unspecialized shader, and the session keeps whichever of the two is
+/// faster on this object: specializing never makes a slider slower.
 /// A session is used from one thread; sessions share an Engine.
 class Session {
 public:

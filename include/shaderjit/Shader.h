@@ -12,6 +12,7 @@
 
 #include "shaderjit/Diagnostic.h"
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,6 +33,18 @@ struct ParamInfo {
   bool HasDefault = false;
   bool HasRange = false;
   unsigned Line = 0;  ///< Where the parameter is declared.
+
+  /// The range sliders span and tests sample: the declared one, else the
+  /// default +- 1.
+  double lowest() const { return HasRange ? Min : Default - 1; }
+  double highest() const { return HasRange ? Max : Default + 1; }
+  /// The value at Fraction (0 to 1) along that range; integral (and never
+  /// -0) for an int parameter.
+  double at(double Fraction) const {
+    double V = Fraction >= 1 ? highest()
+                             : lowest() + (highest() - lowest()) * Fraction;
+    return Type == Kind::Int ? std::round(V) + 0.0 : V;
+  }
 };
 
 /// Seconds spent in each front-end stage.

@@ -5,7 +5,11 @@
 /// paper's section 3.2; docs/specialization.md). A backward walk from the
 /// return finds what the cache reader needs:
 ///
-/// 1. Seeds: the return instruction and any side effect are reader-live.
+/// 1. Seeds: the components of the returned colour that depend on P, and
+///    any side effect, are reader-live. A component independent of P is
+///    not: the loader writes the whole colour, and the reader leaves that
+///    channel as the loader wrote it (a return that is not a chain of
+///    insertvalues keeps all three components).
 /// 2. For a reader-live instruction, its block must be reached correctly, so
 ///    every branch controlling the block is reader-live; for a live phi, so
 ///    is the branch ending each incoming block.
@@ -91,6 +95,8 @@ public:
         Cache(Cache), Remat(Remat) {}
 
   void run();
+  /// Step 1 for the return instruction.
+  void seedReturn(ReturnInst *Ret);
   /// Runs the worklist of step 3 to its end.
   void drain();
   Instruction *singleVaryingOperand(Instruction *X) const;
@@ -99,6 +105,8 @@ public:
   DenseMap<const Instruction *, std::pair<BasicBlock *,
                                           SmallVector<Instruction *, 8>>>
       Speculations;
+  unsigned Channels = 0;
+  SmallVector<Value *, 3> ReturnParts;
 
 private:
   void markLive(Instruction *I) {
@@ -304,11 +312,50 @@ void Classifier::drain() {
   }
 }
 
+void Classifier::seedReturn(ReturnInst *Ret) {
+  Value *Colour = Ret->getReturnValue();
+  auto *STy = Colour ? dyn_cast<StructType>(Colour->getType()) : nullptr;
+  unsigned N = STy ? STy->getNumElements() : 0;
+  SmallVector<Value *, 3> Parts(N, nullptr);
+  Value *Agg = Colour;
+  while (auto *IV = dyn_cast_or_null<InsertValueInst>(Agg)) {
+    if (IV->getNumIndices() != 1)
+      break;
+    Value *&Part = Parts[IV->getIndices()[0]];
+    if (!Part)
+      Part = IV->getInsertedValueOperand(); // the last insert wins
+    Agg = IV->getAggregateOperand();
+  }
+  if (auto *Base = dyn_cast_or_null<Constant>(Agg))
+    for (unsigned K = 0; K < N; ++K)
+      if (!Parts[K])
+        Parts[K] = Base->getAggregateElement(K);
+  if (!STy || llvm::is_contained(Parts, nullptr)) {
+    // Not decomposable: the reader computes and writes the whole colour
+    // (a scalar result counts as one channel).
+    Channels = STy ? (1u << N) - 1 : 1;
+    return markLive(Ret);
+  }
+  Live.insert(Ret);
+  markBlock(Ret->getParent());
+  for (unsigned K = 0; K < N; ++K) {
+    if (!Deps.isDependent(Parts[K]))
+      continue;
+    Channels |= 1u << K;
+    if (auto *I = dyn_cast<Instruction>(Parts[K]))
+      markLive(I);
+  }
+  ReturnParts = std::move(Parts);
+}
+
 void Classifier::run() {
-  // The reader produces the colour and performs every side effect (any
-  // that survives canonicalization is dependent, so the loader has none).
+  // The reader produces the dependent part of the colour and performs every
+  // side effect (any that survives canonicalization is dependent, so the
+  // loader has none).
   for (Instruction &I : instructions(F))
-    if (isa<ReturnInst>(I) || (I.mayHaveSideEffects() && !I.isTerminator()))
+    if (auto *Ret = dyn_cast<ReturnInst>(&I))
+      seedReturn(Ret);
+    else if (I.mayHaveSideEffects() && !I.isTerminator())
       markLive(&I);
   drain();
   // Step 5: cache an operand instead of the cheap values derived from it
@@ -387,6 +434,11 @@ bool CachingInfo::invalidate(Function &, const PreservedAnalyses &PA,
 
 void CachingInfo::print(raw_ostream &OS, const Function &F) const {
   OS << "Caching for function '" << F.getName() << "':\n";
+  OS << "reader channels:";
+  for (unsigned K = 0; K < 3; ++K)
+    if (ReaderChannels & (1u << K))
+      OS << " " << "rgb"[K];
+  OS << (ReaderChannels ? "\n" : " none\n");
   for (const BasicBlock &BB : F) {
     OS << BB.getName() << ":\n";
     for (const Instruction &I : BB) {
@@ -413,6 +465,8 @@ CachingInfo CachingAnalysis::run(Function &F, FunctionAnalysisManager &FAM) {
   Classifier C(F, *CI.Deps, *CI.Varying, DT, LI, CI, CI.Live, CI.CacheValues,
                CI.Rematerialized);
   C.run();
+  CI.ReaderChannels = C.Channels;
+  CI.ReturnParts = C.ReturnParts;
   for (auto &[V, S] : C.Speculations)
     if (CI.CacheValues.contains(const_cast<Instruction *>(V)))
       CI.Speculated[V] = {S.first, S.second};

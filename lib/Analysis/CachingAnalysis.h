@@ -64,6 +64,16 @@ public:
   /// Why a rematerialized value is not cached (for --explain).
   llvm::StringRef rematerializeReason(const llvm::Instruction *I) const;
 
+  /// The components of the returned colour (bit K for component K) that
+  /// depend on P: the only ones the reader computes and writes. The others
+  /// keep what the loader wrote.
+  unsigned readerChannels() const { return ReaderChannels; }
+  /// The value of each returned component when the return is a chain of
+  /// insertvalues (empty otherwise: the reader then writes all three).
+  llvm::ArrayRef<llvm::Value *> returnComponents() const {
+    return ReturnParts;
+  }
+
   const DependenceInfo &dependence() const { return *Deps; }
   const DependenceInfo &varying() const { return *Varying; }
 
@@ -84,6 +94,8 @@ private:
   };
   llvm::DenseMap<const llvm::Instruction *, Speculation> Speculated;
   llvm::DenseMap<const llvm::Instruction *, const char *> Rematerialized;
+  unsigned ReaderChannels = 0;
+  llvm::SmallVector<llvm::Value *, 3> ReturnParts;
 };
 
 class CachingAnalysis : public llvm::AnalysisInfoMixin<CachingAnalysis> {

@@ -44,9 +44,12 @@ struct KernelOptions {
 /// Wraps Body, a function with the shade signature (ShadeABI.h) followed,
 /// for loaders and readers, by (ptr %Planes, i64 %Index), into a kernel
 /// `void Name(ptr %Args, i64 %Begin, i64 %End)` looping over a pixel span.
+/// The kernel stores the colour components in Channels (bit K for
+/// component K) and leaves the other output planes untouched.
 llvm::Function *buildKernel(llvm::Module &M, llvm::Function &Body,
                             llvm::StringRef Name, KernelKind Kind,
-                            unsigned NumPlanes, const KernelOptions &Opts);
+                            unsigned NumPlanes, const KernelOptions &Opts,
+                            unsigned Channels = AllChannels);
 
 /// Seconds spent compiling one module.
 struct CompileTimings {

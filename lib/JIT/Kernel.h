@@ -40,9 +40,13 @@ using KernelFn = void (*)(const KernelArgs *Args, int64_t Begin, int64_t End);
 /// What a kernel's per-pixel body is.
 enum class KernelKind {
   Original, ///< The unspecialized shader: inputs to colour.
-  Loader,   ///< The cache loader: inputs to cache planes, no colour.
-  Reader,   ///< The cache reader: inputs and cache planes to colour.
+  Loader,   ///< The cache loader: inputs to cache planes and colour.
+  Reader,   ///< The cache reader: inputs and cache planes to the colour
+            ///< channels that depend on its parameter set.
 };
+
+/// The three colour channels as a mask (bit K for R, G, B).
+constexpr unsigned AllChannels = 0b111;
 
 } // namespace shaderjit
 

@@ -11,7 +11,8 @@
 /// 2. `Name.loop` reads the uniforms (eye, matrices, control parameters)
 ///    once, before the loop, and passes them to the body as scalars.
 /// 3. Each iteration loads the pixel's inputs from the structure-of-arrays
-///    span, calls the body (always inlined) and stores the colour. The body
+///    span, calls the body (always inlined) and stores the colour channels
+///    the kernel writes (a reader only those that depend on P). The body
 ///    receives the cache planes through a local array of the plane
 ///    pointers, which SROA turns back into the noalias arguments.
 /// 4. Every loop of the shader counts its iterations per chunk; past the
@@ -92,7 +93,7 @@ void addIterationBudget(Function &Loop, CallInst &BodyCall,
 
 Function *buildKernel(Module &M, Function &Body, StringRef Name,
                       KernelKind Kind, unsigned NumPlanes,
-                      const KernelOptions &Opts) {
+                      const KernelOptions &Opts, unsigned Channels) {
   LLVMContext &Ctx = M.getContext();
   Type *Ptr = PointerType::getUnqual(Ctx);
   Type *I64 = Type::getInt64Ty(Ctx), *I32 = Type::getInt32Ty(Ctx);
@@ -182,8 +183,8 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   }
   CallInst *BodyCall = B.CreateCall(&Body, Args);
   Value *Colour = BodyCall;
-  if (Kind != KernelKind::Loader) {
-    for (unsigned K = 0; K < 3; ++K) {
+  for (unsigned K = 0; K < 3; ++K) {
+    if (Channels & (1u << K)) {
       Value *C = B.CreateExtractValue(Colour, K);
       if (!Opts.DoubleOutput)
         C = B.CreateFPTrunc(C, F32);

@@ -1,5 +1,6 @@
 shaderjit_component(shaderjitRuntime
   Buffers.cpp
+  Check.cpp
   Kernels.cpp
   Specializer.cpp
   Engine.cpp

@@ -40,7 +40,7 @@ namespace shaderjit {
 namespace {
 
 // Format 4: the object blob holds one object per kernel (JITEngine).
-constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '4'};
+constexpr char Magic[8] = {'S', 'J', 'C', 'A', 'C', 'H', 'E', '5'};
 
 double secondsSince(std::chrono::steady_clock::time_point T0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
@@ -75,6 +75,7 @@ nlohmann::json toJson(const SpecializationInfo &I, bool HasLoader) {
           {"slots", Slots},
           {"bytes_per_pixel", I.BytesPerPixel},
           {"reader_input_bytes", I.ReaderInputBytes},
+          {"reader_channels", I.ReaderChannels},
           {"unspecialized", I.Unspecialized},
           {"reader_is_original", I.ReaderIsOriginal},
           {"reason", I.Reason},
@@ -101,6 +102,9 @@ bool fromJson(const std::string &Text, SpecializationInfo &I, bool &HasLoader) {
     }
     I.BytesPerPixel = J.at("bytes_per_pixel").get<unsigned>();
     I.ReaderInputBytes = J.at("reader_input_bytes").get<unsigned>();
+    I.ReaderChannels = J.at("reader_channels").get<unsigned>();
+    if (I.ReaderChannels > 0b111)
+      return false;
     I.Unspecialized = J.at("unspecialized").get<bool>();
     I.ReaderIsOriginal = J.at("reader_is_original").get<bool>();
     I.Reason = J.at("reason").get<std::string>();

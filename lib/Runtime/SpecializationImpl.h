@@ -29,7 +29,7 @@ public:
 
   const SpecializationInfo &info() const override { return Info; }
   Status runLoader(const PixelSpan &Span, const std::vector<double> &Uniforms,
-                   CacheBuffer &Cache) const override;
+                   CacheBuffer &Cache, ColourPlanes &Out) const override;
   Status runReader(const PixelSpan &Span, const std::vector<double> &Uniforms,
                    const CacheBuffer &Cache, ColourPlanes &Out) const override;
 

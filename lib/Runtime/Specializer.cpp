@@ -35,6 +35,7 @@
 #include "llvm/Passes/PassBuilder.h"
 #include "llvm/Support/raw_ostream.h"
 
+#include <atomic>
 #include <chrono>
 #include <set>
 
@@ -107,17 +108,21 @@ Status JITSpecialization::checkCache(const PixelSpan &Span,
 
 Status JITSpecialization::runLoader(const PixelSpan &Span,
                                     const std::vector<double> &Uniforms,
-                                    CacheBuffer &Cache) const {
+                                    CacheBuffer &Cache,
+                                    ColourPlanes &Out) const {
+  static std::atomic<uint64_t> LastRun{0};
   if (Status St = checkUniforms(Uniforms, NumParams, ShaderName); !St)
     return St;
-  if (!HasLoader)
-    return Ok{};
-  if (Status St = checkCache(Span, Cache); !St)
-    return St;
-  KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, nullptr, Double);
+  if (HasLoader)
+    if (Status St = checkCache(Span, Cache); !St)
+      return St;
+  // Without a split, the loader's colour is the unspecialized shader's.
+  KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, &Out, Double);
+  Cache.LoaderRun = Out.LoaderRun = 0;
   if (!runParallel(reinterpret_cast<KernelFn>(Code->symbols()[0]), A,
                    Span.size()))
     return budgetExceeded(ShaderName);
+  Cache.LoaderRun = Out.LoaderRun = ++LastRun;
   return Ok{};
 }
 
@@ -130,6 +135,15 @@ Status JITSpecialization::runReader(const PixelSpan &Span,
   if (HasLoader)
     if (Status St = checkCache(Span, Cache); !St)
       return St;
+  size_t Size = Double ? Out.R.size() : Out.Rf.size();
+  if (!Cache.LoaderRun || Out.LoaderRun != Cache.LoaderRun ||
+      Size != Span.size())
+    return Diagnostic::error(
+        ShaderName,
+        !Cache.LoaderRun
+            ? "the reader needs a cache filled by the loader"
+            : "the reader updates the colour planes of the cache's latest "
+              "loader run in place, and these are not those planes");
   KernelArgs A = makeKernelArgs(Span, Uniforms, &Cache, &Out, Double);
   if (!runParallel(reinterpret_cast<KernelFn>(Code->symbols().back()), A,
                    Span.size()))
@@ -231,6 +245,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       Info.ReaderInputBytes = 24;
     }
   }
+  const CachingInfo &CI = AM.FAM.getResult<CachingAnalysis>(*F);
   if (Split && !Info.ReaderIsOriginal) {
     for (const CachePlane &P : Split->Layout.Planes) {
       CacheSlotInfo Slot;
@@ -257,10 +272,11 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       if (!Split->Reader->getArg(K)->use_empty())
         Info.ReaderInputBytes += 4;
     unsigned NumPlanes = Split->Layout.Planes.size();
+    Info.ReaderChannels = CI.readerChannels();
     buildKernel(*M, *Split->Loader, LoaderKernelName, KernelKind::Loader,
                 NumPlanes, KOpts);
     buildKernel(*M, *Split->Reader, ReaderKernelName, KernelKind::Reader,
-                NumPlanes, KOpts);
+                NumPlanes, KOpts, Info.ReaderChannels);
     Names = {LoaderKernelName, ReaderKernelName};
   } else if (!Split) {
     Info.Unspecialized = true;
@@ -271,7 +287,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   }
   if (Options.KeepIR) {
     raw_string_ostream OS(Info.Classification);
-    AM.FAM.getResult<CachingAnalysis>(*F).print(OS, *F);
+    CI.print(OS, *F);
   }
   const DependenceInfo &Deps = AM.FAM.getResult<DependenceAnalysis>(*F);
   std::set<std::pair<unsigned, unsigned>> Marks;

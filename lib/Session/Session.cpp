@@ -8,10 +8,16 @@
 /// 1. selectParams asks the engine for the specialization (on a background
 ///    thread when asynchronous) and marks the cache stale.
 /// 2. Each update reshades the selected object: with the specialization
-///    ready, the loader runs first if the cache is stale (new set, or a
-///    value outside the set changed), then the reader; otherwise the
-///    unspecialized shader shades the object.
-/// 3. The span's colours are scattered into the image.
+///    ready, the loader shades it if the cache is stale (new set, or a value
+///    outside the set changed), else the reader updates the channels that
+///    depend on the set in place; without it, the unspecialized shader
+///    shades the object.
+/// 3. Measured choice: the engine's cost estimate is a first guess. After
+///    the loader, updates alternate between the reader and the
+///    unspecialized shader until each has run MeasuredRuns times; from then
+///    on the faster (by its fastest run) shades every update of this
+///    selection.
+/// 4. The span's colours are scattered into the image.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -28,7 +34,40 @@ double secondsSince(std::chrono::steady_clock::time_point T0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
       .count();
 }
+
+/// Runs of the reader and of the unspecialized shader before the choice.
+constexpr unsigned MeasuredRuns = 2;
+
+/// The fastest runs of the reader and the original on the selection.
+struct Measurement {
+  std::vector<double> Reader, Original;
+  bool done() const {
+    return Reader.size() >= MeasuredRuns && Original.size() >= MeasuredRuns;
+  }
+  static double fastest(const std::vector<double> &T) {
+    return T.empty() ? 0 : *std::min_element(T.begin(), T.end());
+  }
+  bool originalFaster() const {
+    return done() && fastest(Original) < fastest(Reader);
+  }
+};
 } // namespace
+
+const char *frameSourceName(FrameSource S) {
+  switch (S) {
+  case FrameSource::Original:
+    return "original";
+  case FrameSource::Loader:
+    return "loader";
+  case FrameSource::Reader:
+    return "reader";
+  case FrameSource::Measuring:
+    return "original (timed against the reader)";
+  case FrameSource::OriginalFaster:
+    return "original (faster than the reader here)";
+  }
+  return "?";
+}
 
 struct Session::Impl {
   Engine &E;
@@ -49,6 +88,7 @@ struct Session::Impl {
   /// neither allocates nor zero-fills them again.
   ColourPlanes Colours;
   bool CacheStale = true;
+  Measurement Timing;
   FrameStats Last;
 
   Impl(Engine &E) : E(E) {}
@@ -136,6 +176,7 @@ Status Session::selectObject(size_t Index) {
   P->Spec.reset();
   P->Cache = CacheBuffer();
   P->CacheStale = true;
+  P->Timing = {};
   return Ok{};
 }
 
@@ -166,6 +207,7 @@ Status Session::selectParams(const std::vector<std::string> &Params) {
   P->Params = Sorted;
   P->Spec.reset();
   P->CacheStale = true;
+  P->Timing = {};
   auto Program = P->Objects[P->Selected].Program;
   SpecializeOptions Opts;
   Opts.Kernel = P->Options.Kernel;
@@ -220,30 +262,50 @@ Status Session::Impl::shadeSelected() {
   FrameStats F;
   F.Pixels = Span.size();
   ColourPlanes &C = Colours;
-  if (Spec) {
-    F.Specialized = true;
-    F.BytesPerPixel = Spec->info().BytesPerPixel;
-    if (CacheStale) {
-      auto T0 = std::chrono::steady_clock::now();
-      if (Status Run = Spec->runLoader(Span, U, Cache); !Run)
-        return Run;
-      F.LoaderSeconds = secondsSince(T0);
-      F.RanLoader = true;
-      CacheStale = false;
-    }
-    auto T1 = std::chrono::steady_clock::now();
+  // A reader that is the unspecialized shader needs no measuring.
+  bool Measuring = Spec && !Timing.done() && !Spec->info().Unspecialized &&
+                   !Spec->info().ReaderIsOriginal;
+  auto T0 = std::chrono::steady_clock::now();
+  if (Spec && CacheStale) {
+    if (Status Run = Spec->runLoader(Span, U, Cache, C); !Run)
+      return Run;
+    F.Source = FrameSource::Loader;
+    F.LoaderSeconds = F.ShadeSeconds = secondsSince(T0);
+    F.RanLoader = true;
+    CacheStale = false;
+  } else if (Spec && (Measuring ? Timing.Reader.size() <= Timing.Original.size()
+                                 : !Timing.originalFaster())) {
+    // The reader writes its channels into the loader's planes.
     if (Status Run = Spec->runReader(Span, U, Cache, C); !Run)
       return Run;
-    F.ShadeSeconds = secondsSince(T1);
+    F.Source = FrameSource::Reader;
+    F.ShadeSeconds = secondsSince(T0);
+    if (Measuring)
+      Timing.Reader.push_back(F.ShadeSeconds);
   } else {
     auto Kernel = E.original(*O.Program, Options.Kernel);
     if (!Kernel)
       return Kernel.diagnostics();
-    auto T1 = std::chrono::steady_clock::now();
+    T0 = std::chrono::steady_clock::now();
     if (Status Run = (*Kernel)->run(Span, U, C); !Run)
       return Run;
-    F.ShadeSeconds = secondsSince(T1);
+    F.ShadeSeconds = secondsSince(T0);
+    if (Spec) {
+      // The same colours as the reader's: the loader's planes stay valid.
+      F.Source = Measuring ? FrameSource::Measuring : FrameSource::OriginalFaster;
+      if (Measuring)
+        Timing.Original.push_back(F.ShadeSeconds);
+    }
   }
+  F.Specialized =
+      F.Source == FrameSource::Loader || F.Source == FrameSource::Reader;
+  if (Spec)
+    F.BytesPerPixel = Spec->info().BytesPerPixel;
+  F.Chosen = Spec && F.Source != FrameSource::Loader && !Measuring &&
+             (Timing.done() || Spec->info().Unspecialized ||
+              Spec->info().ReaderIsOriginal);
+  F.ReaderSeconds = Measurement::fastest(Timing.Reader);
+  F.OriginalSeconds = Measurement::fastest(Timing.Original);
   scatterColours(Span, C, G.Width, Img.RGB);
   Last = F;
   return Ok{};

@@ -4,19 +4,18 @@
 /// Splits a classified shade function (CachingAnalysis) into a cache loader
 /// and a cache reader, the paper's Figures 5 and 6 on SSA:
 ///
-/// Loader (Figure 5):
+/// Loader (Figure 5, plus the colour):
 /// 1. Clone F with (ptr %planes, i64 %pixel) appended.
 /// 2. Store each cached value into its plane right after its definition;
 ///    a value speculated out of dependent control is cloned, with the chain
 ///    of operands it needs, at the end of its anchor block and stored there.
-/// 3. Replace every branch on a dependent condition by a jump to its
-///    immediate post-dominator: the loader never runs dependent control,
-///    and nothing it needs lives in the skipped region.
-/// 4. Delete the dependent instructions and return poison; only static,
-///    uniform and cached computation remains.
+/// 3. Keep everything else: the loader also returns the whole colour for
+///    its values, so the first frame after a selection needs no reader run,
+///    and the colour channels that do not depend on P are written once.
 ///
 /// Reader (Figure 6):
-/// 1. Clone F likewise.
+/// 1. Clone F likewise, and return only the colour components that depend
+///    on P (the others poison: the kernel does not store them).
 /// 2. Replace each cached value by a load from its plane at the same place,
 ///    so loads happen on the paths where the loader stored.
 /// 3. Replace every branch the reader does not need (one controlling no
@@ -34,7 +33,6 @@
 #include "Frontend/ShadeABI.h"
 
 #include "llvm/Analysis/LoopInfo.h"
-#include "llvm/Analysis/PostDominators.h"
 #include "llvm/IR/CFG.h"
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/InstIterator.h"
@@ -226,9 +224,7 @@ struct CloneGuard {
 
 Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
                                  const CacheLayout &Layout,
-                                 const PostDominatorTree &PDT,
                                  const Twine &Name) {
-  const DependenceInfo &Deps = CI.dependence();
   Clone C;
   cloneWithPlanes(F, Name, C);
   CloneGuard Guard{C.NF};
@@ -261,34 +257,28 @@ Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
       Stored = B.CreateZExt(Stored, Elem);
     B.CreateStore(Stored, planeAddress(B, C, Plane, Elem));
   }
-
-  BasicBlock *Exit = uniqueReturnBlock(*C.NF);
-  if (!Exit)
-    return splitError("the shade function has several returns");
-  for (BasicBlock &BB : F) {
-    const BranchRegion *R = Deps.regions().regionOf(&BB);
-    if (!R || !Deps.isDependent(BB.getTerminator()))
-      continue;
-    BasicBlock *Target = R->IPD ? C.get(R->IPD) : Exit;
-    if (Error E = skipRegion(C.get(&BB), Target, [&](PHINode *Phi) {
-          const Value *O = C.orig(Phi);
-          return !O || Deps.isDependent(O);
-        }))
-      return std::move(E);
-  }
-  for (BasicBlock &BB : *C.NF)
-    if (auto *Ret = dyn_cast<ReturnInst>(BB.getTerminator()))
-      if (Ret->getReturnValue())
-        Ret->setOperand(0, PoisonValue::get(Ret->getReturnValue()->getType()));
-  eraseUnless(*C.NF, [&](Instruction &I) {
-    const Value *O = C.orig(&I);
-    return !O || !Deps.isDependent(O);
-  });
-  cleanUp(*C.NF);
   if (Error E = verify(*C.NF, "cache loader"))
     return std::move(E);
-  (void)PDT;
   return Guard.release();
+}
+
+/// Reader step 1: the return gets a fresh insertvalue chain of the
+/// dependent components only, so the independent ones are dead.
+void returnDependentChannels(const CachingInfo &CI, Clone &C) {
+  ArrayRef<Value *> Parts = CI.returnComponents();
+  if (Parts.empty())
+    return; // not decomposable: the reader returns the whole colour
+  for (BasicBlock &BB : *C.NF) {
+    auto *Ret = dyn_cast<ReturnInst>(BB.getTerminator());
+    if (!Ret)
+      continue;
+    IRBuilder<> B(Ret);
+    Value *Colour = PoisonValue::get(Ret->getReturnValue()->getType());
+    for (unsigned K = 0; K < Parts.size(); ++K)
+      if (CI.readerChannels() & (1u << K))
+        Colour = B.CreateInsertValue(Colour, C.VMap[Parts[K]], K);
+    Ret->setOperand(0, Colour);
+  }
 }
 
 Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
@@ -298,6 +288,7 @@ Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
   Clone C;
   cloneWithPlanes(F, Name, C);
   CloneGuard Guard{C.NF};
+  returnDependentChannels(CI, C);
   IRBuilder<> B(F.getContext());
   for (Instruction *V : CI.cacheValues()) {
     Instruction *VC = C.get(V);
@@ -346,10 +337,9 @@ Expected<SplitResult> splitShader(Function &F, FunctionAnalysisManager &FAM,
                                   const Twine &LoaderName,
                                   const Twine &ReaderName) {
   const CachingInfo &CI = FAM.getResult<CachingAnalysis>(F);
-  auto &PDT = FAM.getResult<PostDominatorTreeAnalysis>(F);
   SplitResult R;
   R.Layout = computeCacheLayout(CI);
-  Expected<Function *> Loader = buildLoader(F, CI, R.Layout, PDT, LoaderName);
+  Expected<Function *> Loader = buildLoader(F, CI, R.Layout, LoaderName);
   if (!Loader)
     return Loader.takeError();
   Expected<Function *> Reader = buildReader(F, CI, R.Layout, ReaderName);

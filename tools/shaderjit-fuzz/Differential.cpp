@@ -1,15 +1,17 @@
 //===- Differential.cpp - Loader then reader against the original ---------===//
 ///
 /// \file
-/// Runs one test case: specialize, loader with V0, reader with each V1, the
-/// original with each V1, and a bit-for-bit comparison of the double colour
-/// planes on every object of the fixture.
+/// Runs one test case through checkSpecialization: specialize, the loader
+/// with V0, the reader with each V1 in turn (in place), each frame against
+/// the original at the same values, bit for bit on the double colour planes
+/// of every object of the fixture.
 ///
 //===----------------------------------------------------------------------===//
 
 #include "Differential.h"
 #include "ShaderGenerator.h"
 
+#include "shaderjit/Check.h"
 #include "shaderjit/Scene.h"
 
 #include <chrono>
@@ -44,19 +46,8 @@ Result<Fixture> makeFixture(int Width, int Height) {
 }
 
 double randomValue(const ParamInfo &P, Random &R) {
-  double Lo = P.HasRange ? P.Min : P.Default - 1;
-  double Hi = P.HasRange ? P.Max : P.Default + 1;
-  double V;
   unsigned K = unsigned(R.below(20));
-  if (K == 0)
-    V = Lo;
-  else if (K == 1)
-    V = Hi;
-  else
-    V = Lo + (Hi - Lo) * R.unit();
-  if (P.Type == ParamInfo::Kind::Int)
-    V = std::round(V) + 0.0; // no -0
-  return V;
+  return P.at(K == 0 ? 0.0 : K == 1 ? 1.0 : R.unit());
 }
 
 TestCase makeCase(const Shader &S, const std::vector<std::string> &Set,
@@ -109,21 +100,70 @@ std::string hexDouble(double D) {
   return Buf;
 }
 
-bool sameBits(double A, double B) { return std::memcmp(&A, &B, 8) == 0; }
-
 std::string describe(const MismatchInfo &M) {
   std::ostringstream OS;
-  OS << "object " << M.Object + 1 << " (" << M.ObjectName << "), reader "
-     << M.Reader << ": " << M.Differing << " of " << M.Pixels
-     << " pixels differ" << (M.NaNOnly ? " (NaN payloads only)" : "")
-     << "; first at (i, j) = (" << M.I << ", " << M.J << ")\n";
+  OS << "object " << M.Object + 1 << " (" << M.ObjectName << "), ";
+  if (M.Loader)
+    OS << "the loader's frame";
+  else
+    OS << "reader " << M.Reader;
+  OS << ": " << M.Differing << " of " << M.Pixels << " pixels differ"
+     << (M.NaNOnly ? " (NaN payloads only)" : "") << "; first at (i, j) = ("
+     << M.I << ", " << M.J << ")\n";
   const char *C = "rgb";
   for (int K = 0; K < 3; ++K)
-    if (!sameBits(M.Want[K], M.Got[K]))
+    if (std::memcmp(&M.Want[K], &M.Got[K], 8))
       OS << "  " << C[K] << ": original " << hexDouble(M.Want[K])
          << ", loader+reader " << hexDouble(M.Got[K]) << "\n";
   return OS.str();
 }
+
+/// A specialization seen through the fuzzer: each kernel run names its
+/// phase for the crash handler, and under --self-test the reader's red
+/// channel is corrupted.
+class ObservedSpecialization : public Specialization {
+public:
+  ObservedSpecialization(const Specialization &Sp, bool Corrupt)
+      : Sp(Sp), Corrupt(Corrupt) {}
+  const SpecializationInfo &info() const override { return Sp.info(); }
+  Status runLoader(const PixelSpan &Span, const std::vector<double> &U,
+                   CacheBuffer &Cache, ColourPlanes &Out) const override {
+    CurrentPhase = "loader";
+    return Sp.runLoader(Span, U, Cache, Out);
+  }
+  Status runReader(const PixelSpan &Span, const std::vector<double> &U,
+                   const CacheBuffer &Cache,
+                   ColourPlanes &Out) const override {
+    CurrentPhase = "reader";
+    Status St = Sp.runReader(Span, U, Cache, Out);
+    if (St && Corrupt)
+      for (double &R : Out.R) {
+        uint64_t Bits;
+        std::memcpy(&Bits, &R, 8);
+        Bits ^= 1;
+        std::memcpy(&R, &Bits, 8);
+      }
+    return St;
+  }
+
+private:
+  const Specialization &Sp;
+  bool Corrupt;
+};
+
+class ObservedOriginal : public OriginalKernel {
+public:
+  explicit ObservedOriginal(const OriginalKernel &K) : K(K) {}
+  Status run(const PixelSpan &Span, const std::vector<double> &U,
+             ColourPlanes &Out) const override {
+    CurrentPhase = "original";
+    return K.run(Span, U, Out);
+  }
+  const SpecializeTimings &timings() const override { return K.timings(); }
+
+private:
+  const OriginalKernel &K;
+};
 
 } // namespace
 
@@ -143,84 +183,49 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
     Res.Message = Spec.message();
     return Res;
   }
-  const Specialization &Sp = **Spec;
-  Res.Unspecialized = Sp.info().Unspecialized;
-  Res.Reason = Sp.info().Reason;
-  Res.CacheBytes = Sp.info().BytesPerPixel;
-  Res.CacheSlots = unsigned(Sp.info().Slots.size());
+  Res.Unspecialized = (*Spec)->info().Unspecialized;
+  Res.Reason = (*Spec)->info().Reason;
+  Res.CacheBytes = (*Spec)->info().BytesPerPixel;
+  Res.CacheSlots = unsigned((*Spec)->info().Slots.size());
+  ObservedSpecialization Sp(
+      **Spec, InjectFault && S.source().find("noise(") != std::string::npos);
+  ObservedOriginal O(Orig);
   for (size_t Obj = 0; Obj < F.Spans.size(); ++Obj) {
     const PixelSpan &Span = F.Spans[Obj];
     if (Span.size() == 0)
       continue;
     const ObjectGeometry &Geo = F.G.Objects[Obj];
-    auto RunError = [&](const char *What, const Status &St) {
+    auto Check = checkSpecialization(Sp, O, Span, Geo, C.V0, C.V1);
+    if (!Check) {
       Res.V = Verdict::RunError;
-      Res.Message = std::string(What) + " on object " +
-                    std::to_string(Obj + 1) + " (" + Geo.Name +
-                    ") failed:\n" + St.message();
-    };
-    CurrentPhase = "loader";
-    auto Cache = Sp.tryAllocateCache(Span.size());
-    if (!Cache) {
-      RunError("allocating the cache", Status(Cache.diagnostics()));
+      Res.Message = "object " + std::to_string(Obj + 1) + " (" + Geo.Name +
+                    "): " + Check.message();
       break;
     }
-    if (Status St = Sp.runLoader(Span, makeUniforms(Geo, C.V0), *Cache);
-        !St) {
-      RunError("the loader", St);
-      break;
-    }
-    for (size_t Rd = 0; Rd < C.V1.size(); ++Rd) {
-      std::vector<double> U = makeUniforms(Geo, C.V1[Rd]);
-      ColourPlanes Got, Want;
-      CurrentPhase = "reader";
-      if (Status St = Sp.runReader(Span, U, *Cache, Got); !St) {
-        RunError("the reader", St);
-        break;
-      }
-      if (InjectFault && S.source().find("noise(") != std::string::npos)
-        for (double &R : Got.R) {
-          uint64_t Bits;
-          std::memcpy(&Bits, &R, 8);
-          Bits ^= 1;
-          std::memcpy(&R, &Bits, 8);
-        }
-      CurrentPhase = "original";
-      if (Status St = Orig.run(Span, U, Want); !St) {
-        RunError("the original", St);
-        break;
-      }
-      Res.Comparisons += Span.size();
+    std::vector<const PlaneDifference *> Frames = {&Check->Loader};
+    for (const PlaneDifference &D : Check->Readers)
+      Frames.push_back(&D);
+    for (size_t K = 0; K < Frames.size(); ++K) {
+      const PlaneDifference &D = *Frames[K];
+      Res.Comparisons += D.Pixels;
+      if (D.exact() || Res.V != Verdict::Pass)
+        continue;
       MismatchInfo M;
-      for (size_t P = 0; P < Span.size(); ++P) {
-        double W[3] = {Want.R[P], Want.G[P], Want.B[P]};
-        double G[3] = {Got.R[P], Got.G[P], Got.B[P]};
-        bool Differs = false;
-        for (int K = 0; K < 3; ++K)
-          if (!sameBits(W[K], G[K])) {
-            Differs = true;
-            if (!(std::isnan(W[K]) && std::isnan(G[K])))
-              M.NaNOnly = false;
-          }
-        if (!Differs)
-          continue;
-        if (M.Differing++ == 0) {
-          M.FirstPixel = P;
-          M.I = Span.I[P];
-          M.J = Span.J[P];
-          std::memcpy(M.Want, W, sizeof(W));
-          std::memcpy(M.Got, G, sizeof(G));
-        }
-      }
-      if (M.Differing && Res.V == Verdict::Pass) {
-        M.Object = Obj;
-        M.ObjectName = Geo.Name;
-        M.Reader = Rd;
-        M.Pixels = Span.size();
-        Res.V = Verdict::Mismatch;
-        Res.First = M;
-        Res.Message = describe(M);
-      }
+      M.Object = Obj;
+      M.ObjectName = Geo.Name;
+      M.Loader = K == 0;
+      M.Reader = K == 0 ? 0 : K - 1;
+      M.Pixels = D.Pixels;
+      M.Differing = D.Differing;
+      M.FirstPixel = D.First;
+      M.I = Span.I[D.First];
+      M.J = Span.J[D.First];
+      std::memcpy(M.Want, D.Want, sizeof(M.Want));
+      std::memcpy(M.Got, D.Got, sizeof(M.Got));
+      M.NaNOnly = D.NaNOnly;
+      Res.V = Verdict::Mismatch;
+      Res.First = M;
+      Res.Message = describe(M);
     }
     if (Res.V != Verdict::Pass)
       break;

@@ -4,9 +4,10 @@
 /// The differential check of the fuzzer: for a shader and one test case (a
 /// parameter set P, the loader's values V0 and one or more reader values V1
 /// that differ from V0 on P only), specialize on P, run the loader with V0
-/// and the reader with each V1 on every object's pixels of a small G-buffer,
-/// and compare the double colour planes bit for bit (memcmp, so NaNs compare
-/// by bit pattern) with the unspecialized shader run with V1
+/// and the reader with each V1 in turn, updating the loader's colours in
+/// place, on every object's pixels of a small G-buffer, and compare each
+/// frame's double colour planes bit for bit (so NaNs compare by bit
+/// pattern) with the unspecialized shader run with the same values
 /// (docs/specialization.md). Cases are written into and read back from a comment header
 /// (`@fuzz` lines) so that a saved shader replays exactly.
 ///
@@ -63,7 +64,7 @@ TestCase makeCase(const Shader &S, const std::vector<std::string> &Set,
 
 enum class Verdict {
   Pass,
-  Mismatch,         ///< a reader's colours differ from the original's
+  Mismatch,         ///< a frame's colours differ from the original's
   SpecializeError,  ///< specialize() returned diagnostics
   OriginalError,    ///< compileOriginal() returned diagnostics
   RunError,         ///< a kernel run failed (iteration budget, cache size)
@@ -75,7 +76,8 @@ const char *verdictName(Verdict V);
 struct MismatchInfo {
   size_t Object = 0;       ///< index into Fixture::Spans
   std::string ObjectName;
-  size_t Reader = 0;       ///< index into TestCase::V1
+  bool Loader = false;     ///< the loader's own frame (at TestCase::V0)
+  size_t Reader = 0;       ///< else: index into TestCase::V1
   size_t Pixels = 0;       ///< of the object
   size_t Differing = 0;    ///< pixels of the object with a differing colour
   size_t FirstPixel = 0;   ///< index in the span

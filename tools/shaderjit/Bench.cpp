@@ -29,6 +29,7 @@
 
 #include "Commands.h"
 
+#include "shaderjit/Check.h"
 #include "shaderjit/Engine.h"
 #include "shaderjit/GBuffer.h"
 #include "shaderjit/Scene.h"
@@ -144,8 +145,6 @@ constexpr double ColdTargetMs = 50;        // fresh engine, no disk
 constexpr double WarmTargetMs = 0.1;       // second specialize, from memory
 constexpr double DiskTargetMs = 5;         // new engine, from disk
 
-/// Output bytes per pixel: three float colour planes.
-constexpr unsigned OutputBytes = 12;
 constexpr size_t BandwidthBytes = size_t(256) << 20;
 
 /// One measurement of the copy bandwidth.
@@ -210,7 +209,8 @@ Json toJson(const Bandwidth &B) {
 }
 
 /// Fills each row's floor: pixels x (cache bytes + G-buffer input bytes +
-/// output bytes) at BytesPerSecond, and the reader's median and fastest
+/// bytes of the channels it writes) at BytesPerSecond, and the reader's
+/// median and fastest
 /// time over it.
 void addFloors(Json &Resolutions, double BytesPerSecond) {
   for (Json &Res : Resolutions)
@@ -221,7 +221,8 @@ void addFloors(Json &Resolutions, double BytesPerSecond) {
           double FloorMs =
               Res["pixels"].get<double>() *
               (M["bytes_per_pixel"].get<double>() +
-               M["reader_input_bytes"].get<double>() + OutputBytes) /
+               M["reader_input_bytes"].get<double>() +
+               M["reader_output_bytes"].get<double>()) /
               BytesPerSecond * 1e3;
           M["floor_ms"] = FloorMs;
           M["reader_over_floor"] =
@@ -243,37 +244,6 @@ double movedValue(const ParamInfo &P, double Loaded) {
   if (V == Loaded)
     V = P.Type == ParamInfo::Kind::Int ? Loaded + 1 : Loaded * 0.5 + 0.125;
   return V;
-}
-
-bool samePlanes(const ColourPlanes &A, const ColourPlanes &B) {
-  size_t N = A.Rf.size();
-  if (B.Rf.size() != N || A.Gf.size() != N || B.Gf.size() != N ||
-      A.Bf.size() != N || B.Bf.size() != N)
-    return false;
-  size_t Bytes = N * sizeof(float);
-  return !std::memcmp(A.Rf.data(), B.Rf.data(), Bytes) &&
-         !std::memcmp(A.Gf.data(), B.Gf.data(), Bytes) &&
-         !std::memcmp(A.Bf.data(), B.Bf.data(), Bytes);
-}
-
-double maxAbsError(const ColourPlanes &A, const ColourPlanes &B) {
-  double E = 0;
-  auto Plane = [&](const std::vector<float> &X, const std::vector<float> &Y) {
-    if (X.size() != Y.size()) {
-      E = std::numeric_limits<double>::infinity();
-      return;
-    }
-    for (size_t K = 0; K < X.size(); ++K) {
-      if (std::isnan(X[K]) != std::isnan(Y[K]))
-        E = std::numeric_limits<double>::infinity();
-      else if (!std::isnan(X[K]))
-        E = std::max(E, std::fabs(double(X[K]) - double(Y[K])));
-    }
-  };
-  Plane(A.Rf, B.Rf);
-  Plane(A.Gf, B.Gf);
-  Plane(A.Bf, B.Bf);
-  return E;
 }
 
 /// One shader under test: the program, the values its parameters take
@@ -306,42 +276,39 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   std::vector<double> U0 = makeUniforms(Geometry, Loaded);
   std::vector<double> U1 = makeUniforms(Geometry, Moved);
 
+  // The checks: the loader's frame at the loaded value, the reader's at the
+  // moved one and back.
+  auto Check =
+      checkSpecialization(Spec, Orig, Span, Geometry, Loaded, {Moved, Loaded});
+  bool Verified = Check && Check->exact();
   CacheBuffer Cache = Spec.allocateCache(Span.size());
   ColourPlanes OrigOut, ReadOut;
-
-  // Warm-up, and the checks: at the loaded value, then at the moved one.
-  bool Verified = true;
-  Orig.run(Span, U0, OrigOut);
-  Spec.runLoader(Span, U0, Cache);
-  Spec.runReader(Span, U0, Cache, ReadOut);
-  Verified &= samePlanes(OrigOut, ReadOut);
   Orig.run(Span, U1, OrigOut);
-  Spec.runReader(Span, U1, Cache, ReadOut);
-  Verified &= samePlanes(OrigOut, ReadOut);
   double MaxErr = 0;
   if (Mode == 0)
     *ExactOriginal = OrigOut;
-  else
-    MaxErr = maxAbsError(ReadOut, *ExactOriginal);
 
   // Interleaved so that load on the shared machine hits all three alike.
   // The reader follows the original (not the loader) so that it does not
-  // find the cache freshly written in the CPU's caches.
+  // find the cache freshly written in the CPU's caches; it updates the
+  // loader's colour planes in place, as in a session.
   std::vector<double> TOrig, TLoad, TRead;
   for (int R = 0; R < Runs; ++R) {
     auto T0 = Clock::now();
+    Spec.runLoader(Span, U0, Cache, ReadOut);
+    TLoad.push_back(msSince(T0));
+    T0 = Clock::now();
     Orig.run(Span, U1, OrigOut);
     TOrig.push_back(msSince(T0));
     T0 = Clock::now();
     Spec.runReader(Span, U1, Cache, ReadOut);
     TRead.push_back(msSince(T0));
-    T0 = Clock::now();
-    Spec.runLoader(Span, U0, Cache);
-    TLoad.push_back(msSince(T0));
   }
   // The timed runs must have produced the same image.
-  Spec.runReader(Span, U1, Cache, ReadOut);
-  Verified &= samePlanes(OrigOut, ReadOut);
+  PlaneDifference Last = comparePlanes(OrigOut, ReadOut);
+  Verified &= Last.exact();
+  if (Mode == 1)
+    MaxErr = comparePlanes(*ExactOriginal, ReadOut).MaxAbsError;
 
   Stats SO = summarize(TOrig), SL = summarize(TLoad), SR = summarize(TRead);
   Json J;
@@ -352,6 +319,9 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   J["loader_over_original"] = SO.Median > 0 ? SL.Median / SO.Median : 0.0;
   J["bytes_per_pixel"] = Info.BytesPerPixel;
   J["reader_input_bytes"] = Info.ReaderInputBytes;
+  // Float colour planes: four bytes per channel the reader writes.
+  J["reader_output_bytes"] = 4 * Info.readerChannelCount();
+  J["reader_channels"] = Info.ReaderChannels;
   J["unspecialized"] = Info.Unspecialized;
   J["reader_is_original"] = Info.ReaderIsOriginal;
   if (Info.Unspecialized || Info.ReaderIsOriginal)
@@ -699,7 +669,7 @@ std::string markdown(const Json &Results) {
       << fmt("%.1f", B["one_thread_gbs"].get<double>()) << " / "
       << fmt("%.1f", B["all_threads_gbs"].get<double>()) << ";";
   O << " the reader's floor is pixels x (cache bytes + G-buffer input bytes "
-       "+ 12 output bytes) / the best of these, "
+       "+ 4 bytes per colour channel it writes) / the best of these, "
     << fmt("%.1f", BW["floor_gbs"].get<double>()) << " GB/s.\n\n";
 
   for (const Json &Res : Results["resolutions"]) {
@@ -1207,13 +1177,10 @@ int runBench(const BenchOptions &O) {
         std::vector<double> Loaded = Shaders[0].Values, Moved = Loaded;
         int K = LatencyShader.findParam(LatencyParam);
         Moved[K] = movedValue(LatencyShader.params()[K], Loaded[K]);
-        const ObjectGeometry &Geo = G0->Objects[FloorIndex];
-        CacheBuffer Cache = (*S)->allocateCache(Span.size());
-        ColourPlanes Want, Got;
-        (*S)->runLoader(Span, makeUniforms(Geo, Loaded), Cache);
-        (*S)->runReader(Span, makeUniforms(Geo, Moved), Cache, Got);
-        Shaders[0].Original[0]->run(Span, makeUniforms(Geo, Moved), Want);
-        DiskVerified = samePlanes(Want, Got);
+        auto Check =
+            checkSpecialization(**S, *Shaders[0].Original[0], Span,
+                                G0->Objects[FloorIndex], Loaded, {Moved});
+        DiskVerified = Check && Check->exact();
       }
     }
   }

@@ -41,7 +41,7 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
 struct DemoOptions {
   int Width = 0, Height = 0;
   std::string OutDir = "out";
-  int Values = 5;
+  int Values = 8;
 };
 int runDemo(const DemoOptions &O);
 

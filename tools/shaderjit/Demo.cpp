@@ -2,10 +2,13 @@
 ///
 /// \file
 /// For each object of the default scene and each parameter of its shader:
-/// select the parameter (the loader runs), move it through a few values (the
-/// reader runs), check every image against the unspecialized shader's, and
-/// print one line. Then write the paper's Plates 1 and 2: the floor's
-/// amplitude at 12, then 6.
+/// select the parameter, move it through a few values (the loader shades
+/// the first frame; the session then times the reader against the
+/// unspecialized shader and keeps the faster), check every image against
+/// the unspecialized shader's, and print one line: the reader's speedup,
+/// and the slider's (the original's time over that of whichever shades it).
+/// Then write the paper's Plates 1 and 2: the floor's amplitude at 12, then
+/// 6.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -37,13 +40,9 @@ double median(std::vector<double> V) {
 
 /// Slider positions spread over the parameter's range.
 std::vector<double> sliderValues(const ParamInfo &P, int N) {
-  double Lo = P.HasRange ? P.Min : P.Default - 1;
-  double Hi = P.HasRange ? P.Max : P.Default + 1;
   std::vector<double> V;
-  for (int K = 0; K < N; ++K) {
-    double X = Lo + (Hi - Lo) * (K + 0.5) / N;
-    V.push_back(P.Type == ParamInfo::Kind::Int ? std::round(X) : X);
-  }
+  for (int K = 0; K < N; ++K)
+    V.push_back(P.at((K + 0.5) / N));
   return V;
 }
 
@@ -86,8 +85,9 @@ int runDemo(const DemoOptions &O) {
     return fail(St.diagnostics());
   printf("shaderjit demo: the default scene at %dx%d, %zu objects\n\n",
          G->Width, G->Height, Shading->size());
-  printf("%-12s %-10s %9s %9s %9s %8s %6s  %s\n", "object", "parameter",
-         "orig ms", "loader ms", "reader ms", "ratio", "B/px", "verified");
+  printf("%-12s %-10s %9s %9s %9s %7s %6s %-9s %7s  %s\n", "object",
+         "parameter", "orig ms", "loader ms", "reader ms", "ratio", "B/px",
+         "shades", "slider", "verified");
 
   bool AllVerified = true;
   for (size_t Obj = 0; Obj < Shading->size(); ++Obj) {
@@ -103,17 +103,24 @@ int runDemo(const DemoOptions &O) {
       if (Status St = S.waitForSpecialization(); !St)
         return fail(St.diagnostics());
       PixelSpan Span = gatherPixels(*G, uint32_t(Obj + 1));
-      std::vector<double> ReaderTimes, OriginalTimes;
+      std::vector<double> ReaderTimes, OriginalTimes, ChosenTimes;
       double LoaderMs = 0;
       bool Verified = true;
+      FrameSource Chosen = FrameSource::Reader;
       for (double V : sliderValues(P, O.Values)) {
         if (Status St = S.setValue(P.Name, V); !St)
           return fail(St.diagnostics());
         const FrameStats &F = S.lastFrame();
         if (F.RanLoader)
           LoaderMs = F.LoaderSeconds * 1e3;
-        ReaderTimes.push_back(F.ShadeSeconds * 1e3);
-        Verified &= F.Specialized;
+        if (F.Source == FrameSource::Reader)
+          ReaderTimes.push_back(F.ShadeSeconds * 1e3);
+        if (F.Chosen) {
+          Chosen = F.Source;
+          ChosenTimes.push_back(F.ShadeSeconds * 1e3);
+        }
+        // Compiled synchronously: no frame comes from the plain original.
+        Verified &= F.Source != FrameSource::Original;
         std::vector<double> Values = S.objects()[Obj].Params;
         ColourPlanes Want;
         auto T0 = std::chrono::steady_clock::now();
@@ -130,12 +137,14 @@ int runDemo(const DemoOptions &O) {
       if (Status St = S.resetValues(); !St)
         return fail(St.diagnostics());
       double Orig = median(OriginalTimes), Reader = median(ReaderTimes);
+      double Slider = median(ChosenTimes);
       AllVerified &= Verified;
-      printf("%-12s %-10s %9.3f %9.3f %9.3f %7.1fx %6u  %s\n", OS.Name.c_str(),
-             P.Name.c_str(), Orig, LoaderMs, Reader,
+      printf("%-12s %-10s %9.3f %9.3f %9.3f %6.1fx %6u %-9s %6.1fx  %s\n",
+             OS.Name.c_str(), P.Name.c_str(), Orig, LoaderMs, Reader,
              Reader > 0 ? Orig / Reader : 0.0,
              S.specialization() ? S.specialization()->info().BytesPerPixel : 0,
-             Verified ? "yes" : "NO");
+             Chosen == FrameSource::Reader ? "reader" : "original",
+             Slider > 0 ? Orig / Slider : 0.0, Verified ? "yes" : "NO");
     }
   }
 
@@ -156,8 +165,9 @@ int runDemo(const DemoOptions &O) {
               .string();
       if (Status St = writeImage(Path, S.image()); !St)
         return fail(St.diagnostics());
-      printf("%s %s: floor amplitude %g (reader %.3f ms)\n",
+      printf("%s %s: floor amplitude %g (%s %.3f ms)\n",
              Plate == 2 ? "\nwrote" : "wrote", Path.c_str(), Amplitude,
+             frameSourceName(S.lastFrame().Source),
              S.lastFrame().ShadeSeconds * 1e3);
     }
   }

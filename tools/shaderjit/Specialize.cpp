@@ -79,6 +79,14 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
   std::vector<std::string> Lines = sourceLines((*S)->source());
   printf("\nCache: %zu slot%s, %u bytes per pixel\n", Info.Slots.size(),
          Info.Slots.size() == 1 ? "" : "s", Info.BytesPerPixel);
+  const char *ChannelNames[] = {"red", "green", "blue"};
+  std::string Channels;
+  for (unsigned K = 0; K < 3; ++K)
+    if (Info.ReaderChannels & (1u << K))
+      Channels += (Channels.empty() ? "" : ", ") + std::string(ChannelNames[K]);
+  printf("Reader writes: %s\n",
+         Channels.empty() ? "no channel (none depends on the set)"
+                          : (Channels + " (the loader writes the rest)").c_str());
   for (size_t K = 0; K < Info.Slots.size(); ++K) {
     const CacheSlotInfo &Slot = Info.Slots[K];
     for (size_t V = 0; V < Slot.Values.size(); ++V) {

@@ -2,21 +2,22 @@
 ///
 /// \file
 /// For a user's shader on a scene's geometry (every object's pixels): for
-/// each parameter set, run the loader with random values V0 and the reader
-/// with random values V1 of the set, and compare with the unspecialized
-/// shader at V1, colour by colour in double precision. In exact mode any
+/// each parameter set, run the loader with random values V0, then the
+/// reader in place with random values V1 and V2 of the set, and compare
+/// each frame with the unspecialized shader at the same values, colour by
+/// colour in double precision (checkSpecialization). In exact mode any
 /// difference is a failure; in fast mode the maximum error is reported.
 ///
 //===----------------------------------------------------------------------===//
 
 #include "Commands.h"
 
+#include "shaderjit/Check.h"
 #include "shaderjit/Engine.h"
 #include "shaderjit/Session.h"
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <random>
 
 namespace shaderjit {
@@ -24,37 +25,11 @@ namespace tool {
 
 namespace {
 
+/// Reader updates after each loader run, in place.
+constexpr int MovesPerSample = 2;
+
 double randomValue(const ParamInfo &P, std::mt19937 &Rng) {
-  double Lo = P.HasRange ? P.Min : P.Default - 1;
-  double Hi = P.HasRange ? P.Max : P.Default + 1;
-  double V = std::uniform_real_distribution<double>(Lo, Hi)(Rng);
-  return P.Type == ParamInfo::Kind::Int ? std::round(V) : V;
-}
-
-struct Comparison {
-  size_t Pixels = 0, Mismatches = 0;
-  double MaxAbs = 0;
-  size_t FirstBad = SIZE_MAX;
-};
-
-void compare(const ColourPlanes &Got, const ColourPlanes &Want,
-             Comparison &C) {
-  for (size_t K = 0; K < Want.R.size(); ++K) {
-    const double G[3] = {Got.R[K], Got.G[K], Got.B[K]};
-    const double W[3] = {Want.R[K], Want.G[K], Want.B[K]};
-    bool Same = std::memcmp(G, W, sizeof(G)) == 0;
-    for (int Ch = 0; Ch < 3; ++Ch)
-      if (std::isfinite(G[Ch]) && std::isfinite(W[Ch]))
-        C.MaxAbs = std::max(C.MaxAbs, std::fabs(G[Ch] - W[Ch]));
-      else if (std::isnan(G[Ch]) != std::isnan(W[Ch]))
-        C.MaxAbs = INFINITY;
-    if (!Same) {
-      ++C.Mismatches;
-      if (C.FirstBad == SIZE_MAX)
-        C.FirstBad = K;
-    }
-  }
-  C.Pixels += Want.R.size();
+  return P.at(std::uniform_real_distribution<double>(0, 1)(Rng));
 }
 
 } // namespace
@@ -113,49 +88,47 @@ int runVerify(const VerifyOptions &O) {
     auto Spec = specialize(S, Set, Opts);
     if (!Spec)
       return fail(Spec.diagnostics());
-    Comparison C;
+    PlaneDifference C;
     for (size_t Obj = 0; Obj < Spans.size(); ++Obj) {
       const PixelSpan &Span = Spans[Obj];
-      CacheBuffer Cache = (*Spec)->allocateCache(Span.size());
       for (int Sample = 0; Sample < O.Samples; ++Sample) {
-        std::vector<double> V0 = S.defaultValues(), V1 = V0;
+        std::vector<double> V0 = S.defaultValues();
+        std::vector<std::vector<double>> Moves(MovesPerSample, V0);
         for (const std::string &N : Set) {
           int K = S.findParam(N);
           V0[K] = randomValue(S.params()[K], Rng);
-          V1[K] = randomValue(S.params()[K], Rng);
+          for (std::vector<double> &V : Moves)
+            V[K] = randomValue(S.params()[K], Rng);
         }
-        ColourPlanes Got, Want;
-        for (Status St :
-             {(*Spec)->runLoader(Span, makeUniforms(G->Objects[Obj], V0),
-                                 Cache),
-              (*Spec)->runReader(Span, makeUniforms(G->Objects[Obj], V1),
-                                 Cache, Got),
-              (*Original)->run(Span, makeUniforms(G->Objects[Obj], V1), Want)})
-          if (!St)
-            return fail(St.diagnostics());
-        size_t Before = C.FirstBad;
-        compare(Got, Want, C);
-        if (Before == SIZE_MAX && C.FirstBad != SIZE_MAX) {
-          size_t K = C.FirstBad;
-          printf("  first difference: object %zu pixel (%d, %d): reader "
-                 "(%.17g, %.17g, %.17g), original (%.17g, %.17g, %.17g)\n",
-                 Obj, Span.I[K], Span.J[K], Got.R[K], Got.G[K], Got.B[K],
-                 Want.R[K], Want.G[K], Want.B[K]);
-          C.FirstBad = 0; // reported
+        auto Check = checkSpecialization(**Spec, **Original, Span,
+                                         G->Objects[Obj], V0, Moves);
+        if (!Check)
+          return fail(Check.diagnostics());
+        PlaneDifference D = Check->total();
+        if (C.exact() && !D.exact()) {
+          size_t K = D.First;
+          printf("  first difference: object %zu pixel (%d, %d): "
+                 "loader+reader (%.17g, %.17g, %.17g), original (%.17g, "
+                 "%.17g, %.17g)\n",
+                 Obj, Span.I[K], Span.J[K], D.Got[0], D.Got[1], D.Got[2],
+                 D.Want[0], D.Want[1], D.Want[2]);
         }
+        C.add(D);
       }
     }
     std::string Name;
     for (const std::string &N : Set)
       Name += (Name.empty() ? "" : ",") + N;
-    bool Ok = O.Fast || C.Mismatches == 0;
+    bool Ok = O.Fast || C.exact();
     AllOk &= Ok;
     if (O.Fast)
-      printf("  %-28s %zu pixel samples, max error %.3g (%zu differ)\n",
-             Name.c_str(), C.Pixels, C.MaxAbs, C.Mismatches);
+      printf("  %-28s %zu pixel samples, max error %.3g (%.3g ULP, %zu "
+             "differ)\n",
+             Name.c_str(), C.Pixels, C.MaxAbsError, C.MaxUlpError,
+             C.Differing);
     else
       printf("  %-28s %s: %zu pixel samples, %zu differ%s\n", Name.c_str(),
-             Ok ? "verified" : "MISMATCH", C.Pixels, C.Mismatches,
+             Ok ? "verified" : "MISMATCH", C.Pixels, C.Differing,
              (*Spec)->info().Unspecialized ? " (not split)" : "");
   }
   printf("%s\n", AllOk ? "ok" : "FAILED: loader and reader differ from the "

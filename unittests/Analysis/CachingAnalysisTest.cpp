@@ -269,23 +269,67 @@ entry:
 }
 
 TEST_F(CachingAnalysisTest, AggregatesAreNeverCached) {
+  // The dependent select of two colours keeps the return from splitting
+  // into components: the reader computes both aggregates.
   ASSERT_TRUE(parse(R"(
 define { double, double, double } @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
 entry:
   %B = fmul double %x, %x
   %A = insertvalue { double, double, double } poison, double %B, 0
-  %C = insertvalue { double, double, double } %A, double %p, 1
-  %D = insertvalue { double, double, double } %C, double %x, 2
+  %C = insertvalue { double, double, double } %A, double %x, 1
+  %c = fcmp ogt double %p, 0.0
+  %D = select i1 %c, { double, double, double } %A, { double, double, double } %C
   ret { double, double, double } %D
 }
 )"));
   const CachingInfo &CI = caching();
+  EXPECT_EQ(CI.readerChannels(), 0b111u);
+  EXPECT_TRUE(CI.returnComponents().empty());
   EXPECT_EQ(CI.classify(inst("A")), CacheClass::Dynamic);
   EXPECT_TRUE(CI.isRematerialized(inst("A")));
   EXPECT_NE(CI.rematerializeReason(inst("A")).find("scalar"), StringRef::npos);
   EXPECT_EQ(CI.classify(inst("B")), CacheClass::Cache);
   ASSERT_EQ(CI.cacheValues().size(), 1u);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
+}
+
+TEST_F(CachingAnalysisTest, OnlyDependentColourComponentsAreReaderLive) {
+  ASSERT_TRUE(parse(R"(
+define { double, double, double } @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %B = fmul double %x, %x
+  %G = fmul double %B, %p
+  %A = insertvalue { double, double, double } poison, double %B, 0
+  %C = insertvalue { double, double, double } %A, double %G, 1
+  %D = insertvalue { double, double, double } %C, double %x, 2
+  ret { double, double, double } %D
+}
+)"));
+  const CachingInfo &CI = caching();
+  // Green alone depends on %p: red (%B) and blue (%x) are the loader's.
+  EXPECT_EQ(CI.readerChannels(), 0b010u);
+  ASSERT_EQ(CI.returnComponents().size(), 3u);
+  EXPECT_EQ(CI.returnComponents()[1], inst("G"));
+  EXPECT_TRUE(CI.isReaderLive(inst("G")));
+  for (const char *N : {"A", "C", "D"})
+    EXPECT_FALSE(CI.isReaderLive(inst(N))) << N;
+  // %B is cached for %G, not for the red channel.
+  EXPECT_EQ(CI.classify(inst("B")), CacheClass::Cache);
+  ASSERT_EQ(CI.cacheValues().size(), 1u);
+}
+
+TEST_F(CachingAnalysisTest, AColourIndependentOfPNeedsNoReaderWork) {
+  ASSERT_TRUE(parse(R"(
+define { double, double, double } @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %B = fmul double %x, %u
+  %A = insertvalue { double, double, double } { double 0.0, double 0.0, double 1.0 }, double %B, 0
+  ret { double, double, double } %A
+}
+)"));
+  const CachingInfo &CI = caching();
+  EXPECT_EQ(CI.readerChannels(), 0u);
+  EXPECT_TRUE(CI.cacheValues().empty());
+  EXPECT_FALSE(CI.isReaderLive(inst("B")));
 }
 
 TEST_F(CachingAnalysisTest, IndependentLoopResultIsCached) {

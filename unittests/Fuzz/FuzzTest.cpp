@@ -117,7 +117,8 @@ TEST(DifferentialTest, PhongPassesOnEverySingleParameter) {
     TestCase C = makeCase(**S, {P.Name}, 2, R);
     CaseResult Res = runCase(**S, **Orig, C, fixture());
     EXPECT_EQ(Res.V, Verdict::Pass) << P.Name << ": " << Res.Message;
-    EXPECT_EQ(Res.Comparisons, 2 * fixture().pixelCount());
+    // The loader's frame and the two readers'.
+    EXPECT_EQ(Res.Comparisons, 3 * fixture().pixelCount());
   }
 }
 

@@ -1,12 +1,14 @@
 //===- BitExactTest.cpp - Loader then reader equals the original ----------===//
 ///
 /// The invariant of docs/specialization.md on real pixels: for every shipped
-/// shader, every single parameter and random parameter sets, the loader run
-/// with values V0 and the reader with values V1 give the original shader's
-/// colours with V1, bit for bit, on every pixel of the default scene.
+/// shader, every single parameter and random parameter sets, the loader's
+/// frame at values V0 and each reader update after it, in place, give the
+/// original shader's colours at the same values, bit for bit, on every
+/// pixel of the default scene.
 ///
 //===----------------------------------------------------------------------===//
 
+#include "shaderjit/Check.h"
 #include "shaderjit/Engine.h"
 #include "shaderjit/Scene.h"
 #include "shaderjit/Session.h"
@@ -14,7 +16,6 @@
 
 #include "gtest/gtest.h"
 
-#include <cstring>
 #include <random>
 
 using namespace shaderjit;
@@ -42,22 +43,12 @@ const Fixture &defaultFixture() {
 
 /// A value within the parameter's range (or near its default without one).
 double randomValue(const ParamInfo &P, std::mt19937 &Rng) {
-  double Lo = P.HasRange ? P.Min : P.Default - 1;
-  double Hi = P.HasRange ? P.Max : P.Default + 1;
-  double V = std::uniform_real_distribution<double>(Lo, Hi)(Rng);
-  return P.Type == ParamInfo::Kind::Int ? std::round(V) : V;
+  return P.at(std::uniform_real_distribution<double>(0, 1)(Rng));
 }
 
-size_t countMismatches(const ColourPlanes &A, const ColourPlanes &B) {
-  size_t N = 0;
-  for (size_t K = 0; K < A.R.size(); ++K)
-    N += std::memcmp(&A.R[K], &B.R[K], 8) || std::memcmp(&A.G[K], &B.G[K], 8) ||
-         std::memcmp(&A.B[K], &B.B[K], 8);
-  return N;
-}
-
-/// Loader with V0, reader with V1 (differing on Set only), against the
-/// original with V1, on every object of the default scene using S.
+/// Loader with V0, then the reader in place with three values V1, V2, V3
+/// (differing from V0 on Set only), each frame against the original at the
+/// same values, on every object of the default scene using S.
 void checkSet(const Shader &S, const std::vector<std::string> &Set,
               std::mt19937 &Rng) {
   const Fixture &F = defaultFixture();
@@ -66,36 +57,32 @@ void checkSet(const Shader &S, const std::vector<std::string> &Set,
   auto Spec = specialize(S, Set, Opts);
   ASSERT_TRUE(Spec) << Spec.message();
   EXPECT_FALSE((*Spec)->info().Unspecialized) << (*Spec)->info().Reason;
-  KernelConfig KC;
-  KC.DoubleOutput = true;
-  auto Orig = compileOriginal(S, KC);
+  auto Orig = compileOriginal(S, Opts.Kernel);
   ASSERT_TRUE(Orig) << Orig.message();
+  std::string Name;
+  for (const std::string &P : Set)
+    Name += P + " ";
   for (size_t Obj = 0; Obj < F.Objects.size(); ++Obj) {
     if (F.Objects[Obj].Program->irHash() != S.irHash())
       continue;
     PixelSpan Span = gatherPixels(F.G, uint32_t(Obj + 1));
-    std::vector<double> V0 = F.Objects[Obj].Params, V1 = V0;
+    std::vector<double> V0 = F.Objects[Obj].Params;
+    std::vector<std::vector<double>> Moves(3, V0);
     for (const std::string &P : Set) {
       int K = S.findParam(P);
       V0[K] = randomValue(S.params()[K], Rng);
-      V1[K] = randomValue(S.params()[K], Rng);
+      for (std::vector<double> &V : Moves)
+        V[K] = randomValue(S.params()[K], Rng);
     }
-    CacheBuffer Cache = (*Spec)->allocateCache(Span.size());
-    (*Spec)->runLoader(Span, makeUniforms(F.G.Objects[Obj], V0), Cache);
-    for (int Move = 0; Move < 3; ++Move) {
-      ColourPlanes Got, Want;
-      (*Spec)->runReader(Span, makeUniforms(F.G.Objects[Obj], V1), Cache, Got);
-      (*Orig)->run(Span, makeUniforms(F.G.Objects[Obj], V1), Want);
-      std::string Name;
-      for (const std::string &P : Set)
-        Name += P + " ";
-      ASSERT_EQ(countMismatches(Got, Want), 0u)
-          << S.name() << " on {" << Name << "} object " << Obj;
-      for (const std::string &P : Set) {
-        int K = S.findParam(P);
-        V1[K] = randomValue(S.params()[K], Rng);
-      }
-    }
+    auto Check = checkSpecialization(**Spec, **Orig, Span, F.G.Objects[Obj],
+                                     V0, Moves);
+    ASSERT_TRUE(Check) << Check.message();
+    EXPECT_EQ(Check->Loader.Differing, 0u)
+        << S.name() << " on {" << Name << "} object " << Obj << ": loader";
+    for (size_t M = 0; M < Moves.size(); ++M)
+      EXPECT_EQ(Check->Readers[M].Differing, 0u)
+          << S.name() << " on {" << Name << "} object " << Obj << ": move "
+          << M;
   }
 }
 

@@ -3,6 +3,7 @@ shaderjit_unittest(RuntimeTests
   EngineTest.cpp
   SessionTest.cpp
   SafetyTest.cpp
-  MathKernelTest.cpp)
+  MathKernelTest.cpp
+  ReaderContractTest.cpp)
 target_link_libraries(RuntimeTests PRIVATE shaderjitSession shaderjitRuntime shaderjitRender
   shaderjitMathNative)

@@ -22,9 +22,9 @@ std::vector<double> runSpecular(const Specialization &S, double Specular) {
   PixelSpan Span = gatherPixels(Sc.G, 1);
   std::vector<double> V = phong()->defaultValues();
   CacheBuffer Cache = S.allocateCache(Span.size());
-  S.runLoader(Span, makeUniforms(Sc.G.Objects[0], V), Cache);
-  V[3] = Specular;
   ColourPlanes C;
+  S.runLoader(Span, makeUniforms(Sc.G.Objects[0], V), Cache, C);
+  V[3] = Specular;
   S.runReader(Span, makeUniforms(Sc.G.Objects[0], V), Cache, C);
   std::vector<double> Out(C.Rf.begin(), C.Rf.end());
   Out.insert(Out.end(), C.Gf.begin(), C.Gf.end());
@@ -170,7 +170,8 @@ TEST(EngineTest, TwoSessionsOnTwoThreadsShareOneEngine) {
       }
       for (int K = 0; K < 3; ++K) {
         double V = std::uniform_real_distribution<double>(0.1, 0.9)(Rng);
-        if (!S.setValue(P, V) || !S.lastFrame().Specialized ||
+        if (!S.setValue(P, V) ||
+            S.lastFrame().Source == FrameSource::Original ||
             !matchesOriginal(S, Obj))
           ++Failures;
       }

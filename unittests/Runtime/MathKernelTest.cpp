@@ -12,6 +12,7 @@
 
 #include "Library.h"
 
+#include "shaderjit/Check.h"
 #include "shaderjit/Engine.h"
 #include "shaderjit/Shader.h"
 
@@ -176,19 +177,17 @@ TEST(MathKernelSplitTest, PowSpecializedOnItsExponentMatchesOriginal) {
   auto K = compileOriginal(**S, Opts.Kernel);
   ASSERT_TRUE(K) << K.message();
   PixelSpan Span = argumentSpan(5003);
-  CacheBuffer Cache = (*Sp)->allocateCache(Span.size());
-  ASSERT_TRUE((*Sp)->runLoader(
-      Span, makeUniforms(ObjectGeometry(), {20.0}), Cache));
+  std::vector<std::vector<double>> Exponents;
   for (double E : {20.0, 1.0, 0.0, -3.0, 2.5, 199.0, 1e300, -0.0,
                    std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::quiet_NaN()}) {
-    std::vector<double> U = makeUniforms(ObjectGeometry(), {E});
-    ColourPlanes Want, Got;
-    ASSERT_TRUE((*K)->run(Span, U, Want));
-    ASSERT_TRUE((*Sp)->runReader(Span, U, Cache, Got));
-    ASSERT_EQ(std::memcmp(Want.R.data(), Got.R.data(), Span.size() * 8), 0)
-        << "exponent " << E;
-  }
+                   std::numeric_limits<double>::quiet_NaN()})
+    Exponents.push_back({E});
+  auto Check = checkSpecialization(**Sp, **K, Span, ObjectGeometry(), {20.0},
+                                   Exponents);
+  ASSERT_TRUE(Check) << Check.message();
+  EXPECT_TRUE(Check->Loader.exact());
+  for (size_t N = 0; N < Exponents.size(); ++N)
+    EXPECT_TRUE(Check->Readers[N].exact()) << "exponent " << Exponents[N][0];
 }
 
 } // namespace

@@ -91,15 +91,19 @@ TEST(SafetyTest, EndlessLoopIsStoppedAndReported) {
                               "budget"),
             std::string::npos)
       << St.message();
-  // The loader runs the loop when specializing on a parameter it ignores.
+  // The loader shades the whole frame, so it runs the loop too.
   auto Sp = specialize(*S, {"a"});
   ASSERT_TRUE(Sp);
   CacheBuffer Cache = (*Sp)->allocateCache(Span.size());
-  EXPECT_FALSE((*Sp)->runLoader(Span, U, Cache));
+  EXPECT_FALSE((*Sp)->runLoader(Span, U, Cache, Out));
   auto Sx = specialize(*S, {"x"});
   ASSERT_TRUE(Sx);
   Cache = (*Sx)->allocateCache(Span.size());
-  EXPECT_TRUE((*Sx)->runLoader(Span, U, Cache));
+  EXPECT_FALSE((*Sx)->runLoader(Span, U, Cache, Out));
+  EXPECT_FALSE((*Sx)->runReader(Span, U, Cache, Out))
+      << "a failed loader leaves no cache to read";
+  EXPECT_TRUE((*Sx)->runLoader(
+      Span, makeUniforms(Sc.G.Objects[0], {1, 2, 0.0}), Cache, Out));
   EXPECT_FALSE((*Sx)->runReader(Span, U, Cache, Out));
   double Secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
   EXPECT_LT(Secs, 60) << "stopping must not take minutes";
@@ -116,8 +120,8 @@ TEST(SafetyTest, HugeCachesAreRefusedUpFront) {
   PixelSpan Span = gatherPixels(smallScene().G, 1);
   CacheBuffer Small = (*Sp)->allocateCache(Span.size() / 2);
   auto U = makeUniforms(smallScene().G.Objects[0], phong()->defaultValues());
-  EXPECT_FALSE((*Sp)->runLoader(Span, U, Small));
   ColourPlanes Out;
+  EXPECT_FALSE((*Sp)->runLoader(Span, U, Small, Out));
   EXPECT_FALSE((*Sp)->runReader(Span, U, Small, Out));
   // So is a uniform block of the wrong size.
   EXPECT_FALSE((*Sp)->runReader(Span, {1, 2, 3}, Small, Out));

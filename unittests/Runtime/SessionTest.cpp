@@ -43,6 +43,42 @@ TEST(SessionTest, SelectingASetRunsTheLoaderOnceThenTheReader) {
   EXPECT_TRUE(matchesOriginal(S, Obj));
 }
 
+TEST(SessionTest, TheFasterOfReaderAndOriginalShades) {
+  Engine E(noDisk());
+  Session S(E, smallScene().G, smallScene().Objects, synchronous());
+  size_t Obj = phongObject(S);
+  ASSERT_TRUE(S.selectObject(Obj));
+  ASSERT_TRUE(S.selectParams({"ks"}));
+  // The loader, then the reader and the original taking turns, then the
+  // faster of the two on every update.
+  std::vector<FrameSource> Want = {FrameSource::Loader, FrameSource::Reader,
+                                   FrameSource::Measuring, FrameSource::Reader,
+                                   FrameSource::Measuring};
+  for (int K = 0; K < 8; ++K) {
+    ASSERT_TRUE(S.setValue("ks", 0.1 * (K + 1)));
+    const FrameStats &F = S.lastFrame();
+    EXPECT_TRUE(matchesOriginal(S, Obj)) << K;
+    if (K < int(Want.size())) {
+      EXPECT_EQ(F.Source, Want[K]) << K;
+      EXPECT_FALSE(F.Chosen) << K;
+      continue;
+    }
+    EXPECT_TRUE(F.Chosen);
+    EXPECT_GT(F.ReaderSeconds, 0);
+    EXPECT_GT(F.OriginalSeconds, 0);
+    EXPECT_EQ(F.Source, F.OriginalSeconds < F.ReaderSeconds
+                            ? FrameSource::OriginalFaster
+                            : FrameSource::Reader);
+  }
+  // A new selection measures again.
+  ASSERT_TRUE(S.selectParams({"kd"}));
+  ASSERT_TRUE(S.setValue("kd", 0.3));
+  EXPECT_EQ(S.lastFrame().Source, FrameSource::Loader);
+  ASSERT_TRUE(S.setValue("kd", 0.4));
+  EXPECT_EQ(S.lastFrame().Source, FrameSource::Reader);
+  EXPECT_FALSE(S.lastFrame().Chosen);
+}
+
 TEST(SessionTest, SwitchingTheSetReloadsTheCache) {
   Engine E(noDisk());
   Session S(E, smallScene().G, smallScene().Objects, synchronous());

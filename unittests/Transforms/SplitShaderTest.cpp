@@ -2,13 +2,15 @@
 ///
 /// \file
 /// The loader and reader steps of lib/Transforms/SplitShader.cpp (the
-/// paper's Figures 5 and 6): the loader keeps no dependent code and stores
-/// exactly the cache values, where they are defined or at their speculation
-/// anchor; the reader keeps no static code and loads the cache values where
-/// they were defined; branches the reader needs appear in both. Then the
-/// invariant of docs/specialization.md on small functions with branches and
-/// loops, run with shaderjit's JIT: loader-then-reader gives the original's
-/// result bit for bit, whatever the loader's and the reader's values of P.
+/// paper's Figures 5 and 6): the loader is the whole function (it shades
+/// the first frame) plus stores of exactly the cache values, where they are
+/// defined or at their speculation anchor; the reader keeps no static code,
+/// loads the cache values where they were defined, and returns only the
+/// colour components that depend on P; branches the reader needs appear in
+/// both. Then the invariant of docs/specialization.md on small functions
+/// with branches and loops, run with shaderjit's JIT: the loader gives the
+/// original's result, and a reader after it the original's result, bit for
+/// bit, whatever the loader's and the reader's values of P.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -77,16 +79,15 @@ protected:
     return !LI.empty();
   }
 
-  /// Checks every named instruction of @test against the split: dependent
-  /// ones are not in the loader, static ones not in the reader.
+  /// Checks every named instruction of @test against the split: all are in
+  /// the loader, static ones not in the reader.
   void checkPartition() {
     const CachingInfo &CI = caching();
     for (Instruction &I : instructions(*F)) {
       if (!I.hasName())
         continue;
-      if (CI.dependence().isDependent(&I))
-        EXPECT_FALSE(findInst(I.getName(), Loader))
-            << "dependent %" << I.getName().str() << " in the loader";
+      EXPECT_TRUE(findInst(I.getName(), Loader))
+          << "%" << I.getName().str() << " not in the loader";
       if (CI.classify(&I) == CacheClass::Static)
         EXPECT_FALSE(findInst(I.getName(), Reader))
             << "static %" << I.getName().str() << " in the reader";
@@ -138,12 +139,14 @@ exit:
 }
 )";
 
-TEST_F(SplitShaderTest, LoaderHasNoDependentCodeAndStoresExactlyTheCache) {
+TEST_F(SplitShaderTest, LoaderIsTheShaderAndStoresExactlyTheCache) {
   ASSERT_TRUE(parse(BranchesIR));
   ASSERT_TRUE(split());
   const CachingInfo &CI = caching();
   ASSERT_EQ(CI.cacheValues().size(), 4u); // %c, %A, %B1, %S1
-  EXPECT_TRUE(Loader->getArg(0)->use_empty()) << "the loader reads %p";
+  // It returns the shader's own result.
+  auto *Ret = cast<ReturnInst>(findBlock("exit", Loader)->getTerminator());
+  EXPECT_EQ(Ret->getReturnValue(), findInst("R2", Loader));
   auto IsStore = [](const Instruction &I) { return isa<StoreInst>(I); };
   EXPECT_EQ(count(Loader, IsStore), CI.cacheValues().size());
   // Its only loads read the plane table.
@@ -153,11 +156,11 @@ TEST_F(SplitShaderTest, LoaderHasNoDependentCodeAndStoresExactlyTheCache) {
                            !I.getName().starts_with("plane");
                   }),
             0u);
-  // The dependent branch on %d became a jump.
+  // The dependent branch on %d stays: the loader computes the colour.
   BasicBlock *Mid = findBlock("mid", Loader);
   ASSERT_TRUE(Mid);
-  EXPECT_TRUE(cast<BranchInst>(Mid->getTerminator())->isUnconditional());
-  EXPECT_FALSE(findBlock("dep", Loader));
+  EXPECT_TRUE(cast<BranchInst>(Mid->getTerminator())->isConditional());
+  EXPECT_TRUE(findBlock("dep", Loader));
   checkPartition();
   verifyAll();
 }
@@ -176,6 +179,31 @@ TEST_F(SplitShaderTest, ReaderHasNoStaticCodeAndLoadsTheCache) {
   EXPECT_FALSE(findInst("B", Reader)) << "static subexpression in the reader";
   EXPECT_TRUE(findInst("U", Reader)) << "uniform operand not recomputed";
   checkPartition();
+  verifyAll();
+}
+
+TEST_F(SplitShaderTest, ReaderReturnsOnlyTheDependentComponents) {
+  ASSERT_TRUE(parse(R"(
+define { double, double, double } @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
+entry:
+  %B = fmul double %x, %x
+  %G = fmul double %B, %p
+  %A = insertvalue { double, double, double } poison, double %B, 0
+  %C = insertvalue { double, double, double } %A, double %G, 1
+  %D = insertvalue { double, double, double } %C, double %x, 2
+  ret { double, double, double } %D
+}
+)"));
+  ASSERT_TRUE(split());
+  auto *Ret = cast<ReturnInst>(Reader->getEntryBlock().getTerminator());
+  auto *Colour = dyn_cast<InsertValueInst>(Ret->getReturnValue());
+  ASSERT_TRUE(Colour) << str(*Reader);
+  EXPECT_EQ(Colour->getIndices()[0], 1u);
+  EXPECT_EQ(Colour->getInsertedValueOperand(), findInst("G", Reader));
+  EXPECT_TRUE(isa<PoisonValue>(Colour->getAggregateOperand()));
+  // The loader returns all three.
+  auto *LRet = cast<ReturnInst>(Loader->getEntryBlock().getTerminator());
+  EXPECT_EQ(LRet->getReturnValue(), findInst("D", Loader));
   verifyAll();
 }
 
@@ -251,8 +279,10 @@ TEST_F(SplitShaderTest, SpeculatedValueIsStoredAtItsAnchor) {
   EXPECT_EQ(Spec->getOperand(1), SpecS);
   EXPECT_EQ(planeIndex(Store->getPointerOperand()),
             int(Layout.PlaneOf.lookup(inst("S1"))));
-  // The dependent region itself is gone from the loader...
-  EXPECT_FALSE(findInst("S1", Loader));
+  // The dependent region keeps its own %S1 in the loader (the colour)...
+  Instruction *S1 = findInst("S1", Loader);
+  ASSERT_TRUE(S1);
+  EXPECT_EQ(S1->getParent()->getName(), "dep");
   // ...and the reader loads the value inside it.
   Instruction *Load = findInst("S1.cached", Reader);
   ASSERT_TRUE(Load);
@@ -368,13 +398,12 @@ TEST_F(SplitShaderTest, FailedSplitLeavesNoFunctionsBehind) {
   EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
-// Latent BUG (lib/Analysis/CachingAnalysis.cpp step 1, unreachable from the
+// Regression (lib/Analysis/CachingAnalysis.cpp step 1, unreachable from the
 // dialect, whose only side effect becomes the return value): a side effect
-// is Dynamic ("computed by the cache reader"), but only the return seeds
-// the reader-live set, so a store that feeds no returned value is deleted
-// from the reader, and the loader deletes every dependent instruction:
-// the store runs in neither. Expected: the reader keeps the store (and
-// the branch controlling it); before the fix: neither has it.
+// is Dynamic ("computed by the cache reader"), but only the return seeded
+// the reader-live set, so a store that fed no returned value was deleted
+// from the reader. Expected: the reader keeps the store (and the branch
+// controlling it); the loader, a whole run of the shader, has it once too.
 TEST_F(SplitShaderTest, ReaderKeepsSideEffects) {
   ASSERT_TRUE(parse(R"(
 @out = global double 0.0
@@ -395,7 +424,7 @@ join:
     return isa<StoreInst>(I) && I.getOperand(1)->getName() == "out";
   };
   EXPECT_EQ(count(Reader, IsStore), 1u) << str(*Reader);
-  EXPECT_EQ(count(Loader, IsStore), 0u) << str(*Loader);
+  EXPECT_EQ(count(Loader, IsStore), 1u) << str(*Loader);
   verifyAll();
 }
 
@@ -410,8 +439,8 @@ protected:
 
   /// Splits @test(double p, double x, double u), compiles the three
   /// functions and checks, for every loader value P0 and reader value P1 of
-  /// %p, that the reader after the loader gives the original's result with
-  /// P1 on every pixel X, bit for bit.
+  /// %p, that the loader gives the original's result with P0 and the reader
+  /// after it the original's result with P1 on every pixel X, bit for bit.
   void checkBitExact(StringRef IR, ArrayRef<double> Xs, ArrayRef<double> Ps,
                      double U, bool ExpectCache = true) {
     ASSERT_TRUE(parse(IR));
@@ -442,8 +471,14 @@ protected:
       Table.push_back(P.data());
     unsigned Mismatches = 0;
     for (double P0 : Ps) {
-      for (size_t K = 0; K < Xs.size(); ++K)
-        Load(P0, Xs[K], U, Table.data(), int64_t(K));
+      for (size_t K = 0; K < Xs.size(); ++K) {
+        double Want = Original(P0, Xs[K], U);
+        double Got = Load(P0, Xs[K], U, Table.data(), int64_t(K));
+        if (std::memcmp(&Want, &Got, sizeof(double)) != 0 &&
+            ++Mismatches <= 5)
+          ADD_FAILURE() << "loader p=" << P0 << ", x=" << Xs[K]
+                        << ": original " << Want << ", loader " << Got;
+      }
       for (double P1 : Ps)
         for (size_t K = 0; K < Xs.size(); ++K) {
           double Want = Original(P1, Xs[K], U);
