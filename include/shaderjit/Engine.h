@@ -30,6 +30,12 @@ struct KernelConfig {
   bool Fast = false;
   /// Write double colours (the verifier compares unrounded values).
   bool DoubleOutput = false;
+  /// Let the specializer reorder sums and products so that the terms
+  /// independent of the parameter set combine into one cached value (the
+  /// paper's section 3.4). Not exact: loader and reader then differ from
+  /// the original in the last bits (`shaderjit verify` reports by how
+  /// much). The original shader ignores it.
+  bool Reassociate = false;
 };
 
 /// Colour planes of a span, float or double per KernelConfig::DoubleOutput.

@@ -190,6 +190,8 @@ std::string Engine::cacheKey(const Shader &S,
     Key += N + ",";
   Key += Config.Fast ? "|fast" : "|exact";
   Key += Config.DoubleOutput ? "|f64" : "|f32";
+  if (Config.Reassociate && !Params.empty())
+    Key += "|reassociate";
   Key += "|llvm-" LLVM_VERSION_STRING "|";
   if (auto E = JITEngine::get())
     Key += E->targetDescription();

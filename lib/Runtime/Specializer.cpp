@@ -4,8 +4,10 @@
 /// specialize(S, P):
 /// 1. Parse a private copy of S's canonical module and mark the arguments
 ///    of P with "shaderjit.dependent".
-/// 2. Run the caching analysis and split sj.shade into sj.loader and
-///    sj.reader with their cache layout (lib/Analysis, lib/Transforms).
+/// 2. With KernelConfig::Reassociate, group the terms of sums and products
+///    that do not depend on P (reassociateForCaching). Run the caching
+///    analysis and split sj.shade into sj.loader and sj.reader with their
+///    cache layout (lib/Analysis, lib/Transforms).
 /// 3. If the reader is estimated to cost more than 85% of the original
 ///    (estimateCost), it would not pay for reading its cache: the reader is
 ///    then the original and the loader does nothing.
@@ -24,6 +26,7 @@
 #include "Runtime/SpecializationImpl.h"
 #include "Runtime/Parallel.h"
 #include "Transforms/Passes.h"
+#include "Transforms/Reassociate.h"
 #include "Transforms/SplitShader.h"
 #include "shaderjit/Engine.h"
 
@@ -217,6 +220,8 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   KOpts.Mode = Options.Kernel.Fast ? MathMode::Fast : MathMode::Exact;
   KOpts.DoubleOutput = Options.Kernel.DoubleOutput;
   std::vector<std::string> Names;
+  if (Options.Kernel.Reassociate)
+    reassociateForCaching(*F, AM.FAM);
   Expected<SplitResult> Split =
       splitShader(*F, AM.FAM, "sj.loader", "sj.reader");
   // Never slower than the original: a reader that saves little would lose

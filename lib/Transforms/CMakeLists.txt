@@ -1,5 +1,6 @@
 shaderjit_component(shaderjitTransforms
   CacheLayout.cpp
+  Reassociate.cpp
   SplitShader.cpp
   Passes.cpp)
 target_link_libraries(shaderjitTransforms PUBLIC shaderjitAnalysis PRIVATE shaderjit_llvm)

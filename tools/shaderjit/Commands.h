@@ -3,6 +3,7 @@
 #define SHADERJIT_TOOL_COMMANDS_H
 
 #include "shaderjit/Diagnostic.h"
+#include "shaderjit/Engine.h"
 #include "shaderjit/Scene.h"
 #include "shaderjit/Shader.h"
 
@@ -36,7 +37,7 @@ struct RenderOptions {
 int runRender(const RenderOptions &O);
 
 int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
-                  bool EmitLLVM, bool Explain, bool Fast);
+                  bool EmitLLVM, bool Explain, const KernelConfig &Kernel);
 
 struct DemoOptions {
   int Width = 0, Height = 0;
@@ -51,6 +52,7 @@ struct VerifyOptions {
   int Samples = 4;
   int RandomSets = 0;
   bool Fast = false;
+  bool Reassociate = false;
   unsigned Seed = 1;
 };
 int runVerify(const VerifyOptions &O);

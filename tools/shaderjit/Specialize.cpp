@@ -49,7 +49,7 @@ static void printMarkedSource(const Shader &S, const SpecializationInfo &Info) {
 }
 
 int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
-                  bool EmitLLVM, bool Explain, bool Fast) {
+                  bool EmitLLVM, bool Explain, const KernelConfig &Kernel) {
   auto S = Shader::compileFile(Path);
   if (!S)
     return fail(S.diagnostics());
@@ -59,7 +59,7 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
     return fail({Diagnostic::error("--params", "name at least one parameter")});
   SpecializeOptions Opts;
   Opts.KeepIR = EmitLLVM || Explain;
-  Opts.Kernel.Fast = Fast;
+  Opts.Kernel = Kernel;
   auto Spec = specialize(**S, Params, Opts);
   if (!Spec)
     return fail(Spec.diagnostics());
@@ -84,9 +84,11 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
   for (unsigned K = 0; K < 3; ++K)
     if (Info.ReaderChannels & (1u << K))
       Channels += (Channels.empty() ? "" : ", ") + std::string(ChannelNames[K]);
-  printf("Reader writes: %s\n",
-         Channels.empty() ? "no channel (none depends on the set)"
-                          : (Channels + " (the loader writes the rest)").c_str());
+  if (Channels.empty())
+    Channels = "no channel (none depends on the set)";
+  else if (Info.readerChannelCount() < 3)
+    Channels += " (the loader writes the rest)";
+  printf("Reader writes: %s\n", Channels.c_str());
   for (size_t K = 0; K < Info.Slots.size(); ++K) {
     const CacheSlotInfo &Slot = Info.Slots[K];
     for (size_t V = 0; V < Slot.Values.size(); ++V) {

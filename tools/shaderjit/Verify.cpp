@@ -77,14 +77,15 @@ int runVerify(const VerifyOptions &O) {
   for (size_t Obj = 0; Obj < G->Objects.size(); ++Obj)
     Spans.push_back(gatherPixels(*G, uint32_t(Obj + 1)));
 
-  printf("verify %s (%s mode) on %zu objects, %d samples per set\n",
-         S.name().c_str(), O.Fast ? "fast" : "exact", G->Objects.size(),
-         O.Samples);
+  printf("verify %s (%s mode%s) on %zu objects, %d samples per set\n",
+         S.name().c_str(), O.Fast ? "fast" : "exact",
+         O.Reassociate ? ", reassociated" : "", G->Objects.size(), O.Samples);
   bool AllOk = true;
   for (const std::vector<std::string> &Set : Sets) {
     SpecializeOptions Opts;
     Opts.Kernel.DoubleOutput = true;
     Opts.Kernel.Fast = O.Fast;
+    Opts.Kernel.Reassociate = O.Reassociate;
     auto Spec = specialize(S, Set, Opts);
     if (!Spec)
       return fail(Spec.diagnostics());
@@ -119,9 +120,9 @@ int runVerify(const VerifyOptions &O) {
     std::string Name;
     for (const std::string &N : Set)
       Name += (Name.empty() ? "" : ",") + N;
-    bool Ok = O.Fast || C.exact();
+    bool Ok = O.Fast || O.Reassociate || C.exact();
     AllOk &= Ok;
-    if (O.Fast)
+    if (O.Fast || O.Reassociate)
       printf("  %-28s %zu pixel samples, max error %.3g (%.3g ULP, %zu "
              "differ)\n",
              Name.c_str(), C.Pixels, C.MaxAbsError, C.MaxUlpError,

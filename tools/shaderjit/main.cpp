@@ -61,7 +61,8 @@ int main(int Argc, char **Argv) {
 
   std::string SpecPath;
   std::vector<std::string> SpecParams;
-  bool EmitLLVM = false, Explain = false, Fast = false;
+  bool EmitLLVM = false, Explain = false;
+  KernelConfig SpecKernel;
   auto *Spec = App.add_subcommand(
       "specialize",
       "Show what a specialization caches, with the dependent code underlined");
@@ -73,7 +74,10 @@ int main(int Argc, char **Argv) {
   Spec->add_flag("--explain", Explain,
                  "Print every instruction's class (static, cache, uniform, "
                  "dynamic)");
-  Spec->add_flag("--fast", Fast, "Compile in fast mode");
+  Spec->add_flag("--fast", SpecKernel.Fast, "Compile in fast mode");
+  Spec->add_flag("--reassociate", SpecKernel.Reassociate,
+                 "Group the terms independent of the set into one cached "
+                 "value (not exact)");
 
   DemoOptions D;
   auto *Demo = App.add_subcommand(
@@ -108,6 +112,8 @@ int main(int Argc, char **Argv) {
       ->check(CLI::IsMember({"exact", "fast"}))
       ->capture_default_str();
   Verify->add_option("--seed", V.Seed, "Random seed")->capture_default_str();
+  Verify->add_flag("--reassociate", V.Reassociate,
+                   "Specialize with reassociation and report its error");
 
   BenchOptions B;
   auto *Bench = App.add_subcommand(
@@ -169,7 +175,7 @@ int main(int Argc, char **Argv) {
   if (*Render)
     return runRender(R);
   if (*Spec)
-    return runSpecialize(SpecPath, SpecParams, EmitLLVM, Explain, Fast);
+    return runSpecialize(SpecPath, SpecParams, EmitLLVM, Explain, SpecKernel);
   if (*Demo)
     return runDemo(D);
   if (*Bench)

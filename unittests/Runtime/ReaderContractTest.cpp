@@ -136,3 +136,40 @@ TEST(ReaderContractTest, ComparePlanesCountsBitsAndUlps) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(ReassociationTest, PhongAmbientCachesOneValueWithinAFewUlps) {
+  Fixture F;
+  KernelConfig Config;
+  Config.DoubleOutput = true;
+  auto Orig = compileOriginal(*phong(), Config);
+  ASSERT_TRUE(Orig);
+  std::vector<double> Moved = F.Values;
+  Moved[phong()->findParam("ambient")] = 0.6;
+  for (bool Reassociate : {false, true}) {
+    SpecializeOptions Opts;
+    Opts.Kernel = Config;
+    Opts.Kernel.Reassociate = Reassociate;
+    auto Sp = specialize(*phong(), {"ambient"}, Opts);
+    ASSERT_TRUE(Sp);
+    EXPECT_EQ((*Sp)->info().BytesPerPixel, Reassociate ? 8u : 16u);
+    auto Check =
+        checkSpecialization(**Sp, **Orig, F.Span, F.Geo, F.Values, {Moved});
+    ASSERT_TRUE(Check) << Check.message();
+    PlaneDifference D = Check->total();
+    if (!Reassociate) {
+      EXPECT_TRUE(D.exact());
+      continue;
+    }
+    EXPECT_LE(D.MaxUlpError, 16);
+    EXPECT_LT(D.MaxAbsError, 1e-14);
+  }
+  // Reassociated and exact specializations are different cache entries.
+  KernelConfig R = Config;
+  R.Reassociate = true;
+  EXPECT_NE(Engine::cacheKey(*phong(), {"ambient"}, Config),
+            Engine::cacheKey(*phong(), {"ambient"}, R));
+}
+
+} // namespace

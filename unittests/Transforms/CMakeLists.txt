@@ -1,5 +1,6 @@
 shaderjit_unittest(TransformsTests
   CacheLayoutTest.cpp
+  ReassociateTest.cpp
   SplitShaderTest.cpp)
 target_include_directories(TransformsTests PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/../Analysis)

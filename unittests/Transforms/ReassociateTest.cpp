@@ -1,0 +1,91 @@
+//===- ReassociateTest.cpp - Grouping independent terms -------------------===//
+///
+/// The rules of lib/Transforms/Reassociate.cpp: a sum mixing a dependent
+/// term with two per-pixel independent ones is regrouped so that the cache
+/// holds one value; a regrouping that saves no slot is not kept.
+///
+//===----------------------------------------------------------------------===//
+
+#include "PassTestUtil.h"
+#include "Transforms/CacheLayout.h"
+#include "Transforms/Reassociate.h"
+
+#include "llvm/IR/Instructions.h"
+
+using namespace llvm;
+using namespace shaderjit;
+using namespace shaderjit::unittest;
+
+namespace {
+
+class ReassociateTest : public PassTest {
+protected:
+  unsigned bytes() { return computeCacheLayout(caching()).bytesPerPixel(); }
+};
+
+// Phong's (kd*d + ambient) + ks*s, specialized on ambient.
+const char *AmbientIR = R"(
+define double @test(double "shaderjit.dependent" %ambient, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s, double %kd, double %ks) {
+entry:
+  %kdd = fmul double %kd, %d
+  %kss = fmul double %ks, %s
+  %a = fadd double %kdd, %ambient
+  %r = fadd double %a, %kss
+  ret double %r
+}
+)";
+
+TEST_F(ReassociateTest, IndependentTermsBecomeOneCachedValue) {
+  ASSERT_TRUE(parse(AmbientIR));
+  EXPECT_EQ(bytes(), 16u);
+  ASSERT_TRUE(reassociateForCaching(*F, fam()));
+  EXPECT_EQ(bytes(), 8u);
+  // (kd*d + ks*s) + ambient.
+  auto *Ret = cast<ReturnInst>(F->getEntryBlock().getTerminator());
+  auto *Sum = dyn_cast<BinaryOperator>(Ret->getReturnValue());
+  ASSERT_TRUE(Sum);
+  EXPECT_EQ(Sum->getOperand(1), arg("ambient"));
+  auto *Indep = dyn_cast<BinaryOperator>(Sum->getOperand(0));
+  ASSERT_TRUE(Indep);
+  EXPECT_EQ(Indep->getOperand(0), inst("kdd"));
+  EXPECT_EQ(Indep->getOperand(1), inst("kss"));
+  ASSERT_EQ(caching().cacheValues().size(), 1u);
+  EXPECT_EQ(caching().cacheValues()[0], Indep);
+  EXPECT_FALSE(verifyFunction(*F, &errs()));
+}
+
+TEST_F(ReassociateTest, NothingSavedNothingChanged) {
+  // On kd: kd*d + (ambient + ks*s) would still cache two values.
+  ASSERT_TRUE(parse(R"(
+define double @test(double "shaderjit.dependent" %kd, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s, double %ambient, double %ks) {
+entry:
+  %kdd = fmul double %kd, %d
+  %kss = fmul double %ks, %s
+  %a = fadd double %kdd, %ambient
+  %r = fadd double %a, %kss
+  ret double %r
+}
+)"));
+  std::string Before;
+  raw_string_ostream(Before) << *F;
+  EXPECT_FALSE(reassociateForCaching(*F, fam()));
+  std::string After;
+  raw_string_ostream(After) << *F;
+  EXPECT_EQ(Before, After);
+  EXPECT_EQ(M->size(), 1u) << "the trial copy is gone";
+}
+
+TEST_F(ReassociateTest, AlreadyGroupedTreesAreLeftAlone) {
+  ASSERT_TRUE(parse(R"(
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s) {
+entry:
+  %i = fadd double %d, %s
+  %r = fadd double %i, %p
+  ret double %r
+}
+)"));
+  EXPECT_FALSE(reassociateForCaching(*F, fam()));
+  EXPECT_EQ(M->size(), 1u);
+}
+
+} // namespace
