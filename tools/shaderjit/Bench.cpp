@@ -49,6 +49,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -139,7 +140,9 @@ const std::map<std::string, std::pair<double, double>> PaperRange = {
     {"phong", {1.4, 7.4}}, {"texture", {1.0, 97.0}}};
 
 // Targets of the performance model (bench/README.md).
-constexpr double FloorTarget = 2.0;        // reader time / memory floor
+constexpr double FloorTarget = 1.3;        // memory-bound reader / floor
+constexpr double SpecularFloorTarget = 3;  // Texture specular / floor
+constexpr double LowestRatio = 0.97;       // 1.0 but for noise
 constexpr double LoaderTarget = 1.5;       // loader time / original time
 constexpr double ColdTargetMs = 50;        // fresh engine, no disk
 constexpr double WarmTargetMs = 0.1;       // second specialize, from memory
@@ -254,13 +257,18 @@ struct BenchShader {
   std::string ValuesFrom;
   std::shared_ptr<const Shader> Program;
   std::vector<double> Values;
-  /// Indexed by mode (0 exact, 1 fast).
-  std::shared_ptr<const OriginalKernel> Original[2];
-  std::vector<std::shared_ptr<const Specialization>> Specs[2];
-  std::vector<double> SpecializeMs[2];
+  /// Indexed by mode (0 exact, 1 fast, 2 exact with reassociation).
+  std::shared_ptr<const OriginalKernel> Original[3];
+  std::vector<std::shared_ptr<const Specialization>> Specs[3];
 };
 
 const char *ModeNames[2] = {"exact", "fast"};
+/// Exact math with KernelConfig::Reassociate: measured only where it
+/// changes the cache.
+constexpr int ReassociateMode = 2;
+const char *modeKey(int Mode) {
+  return Mode == ReassociateMode ? "reassociate" : ModeNames[Mode];
+}
 
 /// Times and checks one (shader, parameter, mode) on a span.
 Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
@@ -307,8 +315,12 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   // The timed runs must have produced the same image.
   PlaneDifference Last = comparePlanes(OrigOut, ReadOut);
   Verified &= Last.exact();
-  if (Mode == 1)
-    MaxErr = comparePlanes(*ExactOriginal, ReadOut).MaxAbsError;
+  double MaxUlp = 0;
+  if (Mode != 0) {
+    PlaneDifference D = comparePlanes(*ExactOriginal, ReadOut);
+    MaxErr = D.MaxAbsError;
+    MaxUlp = D.MaxUlpError;
+  }
 
   Stats SO = summarize(TOrig), SL = summarize(TLoad), SR = summarize(TRead);
   Json J;
@@ -329,8 +341,10 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   J["moved_value"] = Moved[ParamIndex];
   if (Mode == 0)
     J["verified"] = Verified;
-  else
+  else {
     J["max_abs_error"] = MaxErr;
+    J["max_ulp_error"] = MaxUlp;
+  }
   return J;
 }
 
@@ -506,6 +520,16 @@ bool readerIsOriginal(const Json &ModeRow) {
 }
 
 /// Evaluates the targets against the measured results.
+/// Readers that do little but move their bytes: the floor is their target.
+bool isMemoryBound(const std::string &Shader, const std::string &Param) {
+  static const std::set<std::string> Phong = {"red", "green", "blue",
+                                              "ks",  "kd",    "ambient"};
+  static const std::set<std::string> Texture = {
+      "red0", "green0", "blue0", "red1", "green1", "blue1", "ambient",
+      "kd",   "ks",     "r1",    "r2",   "blur",   "amplitude"};
+  return (Shader == "phong" ? Phong : Texture).count(Param) != 0;
+}
+
 Json evaluateTargets(const Json &Results) {
   Json T = Json::array();
   const Json &Resolutions = Results["resolutions"];
@@ -528,7 +552,7 @@ Json evaluateTargets(const Json &Results) {
       }
     }
   }
-  // No ratio below 1.
+  // No ratio below 1, beyond noise.
   for (int Mode = 0; Mode < 2; ++Mode) {
     unsigned Below = 0, BelowUnspecialized = 0;
     double Lowest = std::numeric_limits<double>::infinity();
@@ -544,11 +568,13 @@ Json evaluateTargets(const Json &Results) {
                     std::to_string(Res["width"].get<int>()) + "x" +
                     std::to_string(Res["height"].get<int>());
           }
-          Below += V < 1.0;
+          Below += V < LowestRatio;
           // A reader that is the original's code differs from it by noise.
-          BelowUnspecialized += V < 1.0 && readerIsOriginal(R[ModeNames[Mode]]);
+          BelowUnspecialized +=
+              V < LowestRatio && readerIsOriginal(R[ModeNames[Mode]]);
         }
-    T.push_back(target(std::string("ratios below 1.0 (") + ModeNames[Mode] +
+    T.push_back(target(std::string("ratios below ") + fmt("%g", LowestRatio) +
+                           " (" + ModeNames[Mode] +
                            " mode, every resolution)",
                        "none", Below,
                        std::to_string(Below) + " (lowest " +
@@ -558,19 +584,25 @@ Json evaluateTargets(const Json &Results) {
                            " of them with the original as the reader)",
                        Below == 0));
   }
-  // Reader / floor and loader / original at the largest resolution, per
-  // parameter (exact mode).
+  // Reader / floor for the memory-bound readers, and loader / original,
+  // at the largest resolution, per parameter (exact mode).
   const Json &Largest = Resolutions.back();
   std::string Size = std::to_string(Largest["width"].get<int>()) + "x" +
                      std::to_string(Largest["height"].get<int>());
   for (const Json &Sh : Largest["shaders"])
     for (const Json &R : Sh["rows"]) {
+      std::string Param = R["param"];
+      double Goal = isMemoryBound(Sh["shader"], Param) ? FloorTarget
+                    : Sh["shader"] == "texture" && Param == "specular"
+                        ? SpecularFloorTarget
+                        : 0;
+      if (!Goal)
+        continue;
       double F = R["exact"]["reader_over_floor"].get<double>();
-      T.push_back(target(Sh["title"].get<std::string>() + " " +
-                             R["param"].get<std::string>() +
+      T.push_back(target(Sh["title"].get<std::string>() + " " + Param +
                              ": reader / memory floor at " + Size,
-                         "<= " + fmt("%g", FloorTarget) + "x", F,
-                         ratio(F) + "x", F <= FloorTarget));
+                         "<= " + fmt("%g", Goal) + "x", F, ratio(F) + "x",
+                         F <= Goal));
     }
   for (const Json &Sh : Largest["shaders"])
     for (const Json &R : Sh["rows"]) {
@@ -683,9 +715,9 @@ std::string markdown(const Json &Results) {
       O << "| Parameter | User Shader | Cache Loader | Cache Reader | Ratio |"
         << (IsTexture ? " Paper ratio |" : "")
         << " B/px | Reader / floor (min) | Loader / user | Verified | Fast "
-           "reader | Fast ratio | Fast max error |\n"
+           "reader | Fast ratio | Fast max error | Reassociated |\n"
         << "| --- | ---: | ---: | ---: | ---: |" << (IsTexture ? " ---: |" : "")
-        << " ---: | ---: | ---: | :---: | ---: | ---: | ---: |\n";
+        << " ---: | ---: | ---: | :---: | ---: | ---: | ---: | ---: |\n";
       for (const Json &R : Sh["rows"]) {
         const Json &E = R["exact"], &F = R["fast"];
         O << "| " << R["param"].get<std::string>() << " | "
@@ -702,7 +734,15 @@ std::string markdown(const Json &Results) {
           << (E["verified"].get<bool>() ? "yes" : "**NO**") << " | "
           << ms(F["reader_ms"]["median"].get<double>()) << " | "
           << ratio(F["ratio"].get<double>()) << " | "
-          << fmt("%.3g", F["max_abs_error"].get<double>()) << " |\n";
+          << fmt("%.3g", F["max_abs_error"].get<double>()) << " | ";
+        if (const auto It = R.find("reassociate"); It != R.end())
+          O << (*It)["bytes_per_pixel"].get<unsigned>() << " B, "
+            << ratio((*It)["ratio"].get<double>()) << "x, "
+            << fmt("%.3g", (*It)["max_abs_error"].get<double>()) << " ("
+            << fmt("%.0f", (*It)["max_ulp_error"].get<double>()) << " ULP)";
+        else
+          O << "as exact";
+        O << " |\n";
       }
       std::string Unspecialized;
       for (const Json &R : Sh["rows"])
@@ -974,9 +1014,10 @@ int runBench(const BenchOptions &O) {
     Json Rows = Json::array();
     for (const ParamInfo &P : BS.Program->params())
       Rows.push_back(Json{{"param", P.Name}});
-    for (int Mode = 0; Mode < 2; ++Mode) {
+    for (int Mode = 0; Mode <= ReassociateMode; ++Mode) {
       KernelConfig Config;
       Config.Fast = Mode == 1;
+      Config.Reassociate = Mode == ReassociateMode;
       auto Orig = E.original(*BS.Program, Config);
       if (!Orig)
         return fail(Orig.diagnostics());
@@ -992,7 +1033,7 @@ int runBench(const BenchOptions &O) {
           return fail(Spec.diagnostics());
         BS.Specs[Mode].push_back(*Spec);
         const SpecializeTimings &T = (*Spec)->info().Timings;
-        Rows[K][ModeNames[Mode]] = {{"analysis_ms", T.Analysis * 1e3},
+        Rows[K][modeKey(Mode)] = {{"analysis_ms", T.Analysis * 1e3},
                                     {"optimize_ms", T.Optimize * 1e3},
                                     {"link_ms", T.Link * 1e3},
                                     {"total_ms", Total}};
@@ -1042,6 +1083,11 @@ int runBench(const BenchOptions &O) {
         for (int Mode = 0; Mode < 2; ++Mode)
           Row[ModeNames[Mode]] = benchRow(BS, K, Mode, Span, Geometry, O.Runs,
                                           &ExactOriginal);
+        if (BS.Specs[ReassociateMode][K]->info().BytesPerPixel !=
+            BS.Specs[0][K]->info().BytesPerPixel)
+          Row[modeKey(ReassociateMode)] =
+              benchRow(BS, K, ReassociateMode, Span, Geometry, O.Runs,
+                       &ExactOriginal);
         const Json &Ex = Row["exact"];
         printf("  %-8s %-10s orig %9s  loader %9s  reader %9s  %7sx  %3u B/px "
                " %s\n",

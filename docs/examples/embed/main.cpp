@@ -1,5 +1,6 @@
 // Load a scene, specialize the floor's shader on one parameter, and reshade
-// it as a slider would: the loader runs once, the reader on every change.
+// it as a slider would: the loader shades the first frame, the reader (or
+// the original, where the session measures it faster) every change.
 #include <shaderjit/Image.h>
 #include <shaderjit/Session.h>
 
@@ -22,7 +23,7 @@ int main() {
   for (double A : {12.0, 9.0, 6.0}) {
     Sn.setValue("amplitude", A);
     std::printf("amplitude %g: %s in %.3f ms\n", A,
-                Sn.lastFrame().Specialized ? "reader" : "original",
+                frameSourceName(Sn.lastFrame().Source),
                 Sn.lastFrame().ShadeSeconds * 1e3);
   }
   return writeImage("embedded.png", Sn.image()) ? 0 : 1;
