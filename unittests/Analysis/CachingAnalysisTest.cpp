@@ -293,17 +293,7 @@ entry:
 }
 
 TEST_F(CachingAnalysisTest, OnlyDependentColourComponentsAreReaderLive) {
-  ASSERT_TRUE(parse(R"(
-define { double, double, double } @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %B = fmul double %x, %x
-  %G = fmul double %B, %p
-  %A = insertvalue { double, double, double } poison, double %B, 0
-  %C = insertvalue { double, double, double } %A, double %G, 1
-  %D = insertvalue { double, double, double } %C, double %x, 2
-  ret { double, double, double } %D
-}
-)"));
+  ASSERT_TRUE(parse(testIR("one-dependent-channel.ll")));
   const CachingInfo &CI = caching();
   // Green alone depends on %p: red (%B) and blue (%x) are the loader's.
   EXPECT_EQ(CI.readerChannels(), 0b010u);

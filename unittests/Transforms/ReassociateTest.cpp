@@ -23,9 +23,15 @@ protected:
   unsigned bytes() { return computeCacheLayout(caching()).bytesPerPixel(); }
 };
 
-// Phong's (kd*d + ambient) + ks*s, specialized on ambient.
-const char *AmbientIR = R"(
-define double @test(double "shaderjit.dependent" %ambient, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s, double %kd, double %ks) {
+/// Phong's (kd*d + ambient) + ks*s, specialized on Param.
+std::string phongSum(const std::string &Param) {
+  std::string Args;
+  for (const char *A : {"kd", "ambient", "ks"})
+    Args += std::string(", double ") +
+            (A == Param ? "\"shaderjit.dependent\" " : "") + "%" + A;
+  return R"(
+define double @test(double "shaderjit.pixel" %d, double "shaderjit.pixel" %s)" +
+         Args + R"() {
 entry:
   %kdd = fmul double %kd, %d
   %kss = fmul double %ks, %s
@@ -34,9 +40,10 @@ entry:
   ret double %r
 }
 )";
+}
 
 TEST_F(ReassociateTest, IndependentTermsBecomeOneCachedValue) {
-  ASSERT_TRUE(parse(AmbientIR));
+  ASSERT_TRUE(parse(phongSum("ambient")));
   EXPECT_EQ(bytes(), 16u);
   ASSERT_TRUE(reassociateForCaching(*F, fam()));
   EXPECT_EQ(bytes(), 8u);
@@ -56,16 +63,7 @@ TEST_F(ReassociateTest, IndependentTermsBecomeOneCachedValue) {
 
 TEST_F(ReassociateTest, NothingSavedNothingChanged) {
   // On kd: kd*d + (ambient + ks*s) would still cache two values.
-  ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %kd, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s, double %ambient, double %ks) {
-entry:
-  %kdd = fmul double %kd, %d
-  %kss = fmul double %ks, %s
-  %a = fadd double %kdd, %ambient
-  %r = fadd double %a, %kss
-  ret double %r
-}
-)"));
+  ASSERT_TRUE(parse(phongSum("kd")));
   std::string Before;
   raw_string_ostream(Before) << *F;
   EXPECT_FALSE(reassociateForCaching(*F, fam()));

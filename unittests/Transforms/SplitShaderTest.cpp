@@ -183,17 +183,7 @@ TEST_F(SplitShaderTest, ReaderHasNoStaticCodeAndLoadsTheCache) {
 }
 
 TEST_F(SplitShaderTest, ReaderReturnsOnlyTheDependentComponents) {
-  ASSERT_TRUE(parse(R"(
-define { double, double, double } @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %B = fmul double %x, %x
-  %G = fmul double %B, %p
-  %A = insertvalue { double, double, double } poison, double %B, 0
-  %C = insertvalue { double, double, double } %A, double %G, 1
-  %D = insertvalue { double, double, double } %C, double %x, 2
-  ret { double, double, double } %D
-}
-)"));
+  ASSERT_TRUE(parse(testIR("one-dependent-channel.ll")));
   ASSERT_TRUE(split());
   auto *Ret = cast<ReturnInst>(Reader->getEntryBlock().getTerminator());
   auto *Colour = dyn_cast<InsertValueInst>(Ret->getReturnValue());
