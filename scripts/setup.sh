@@ -8,7 +8,7 @@ PACKAGES=(
   libembree-dev libtbb-dev
   libopenimageio-dev
   googletest libgtest-dev
-  libcli11-dev nlohmann-json3-dev libcpp-httplib-dev
+  libcli11-dev nlohmann-json3-dev libcpp-httplib-dev libturbojpeg0-dev
   python3-matplotlib
   libclang-rt-19-dev
   libmpfr-dev

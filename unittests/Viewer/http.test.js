@@ -7,7 +7,7 @@ const test = require('node:test');
 const assert = require('node:assert/strict');
 const fs = require('node:fs');
 const path = require('node:path');
-const { startServer, post, parseFrame, rawRequest, get, tempDir } = require('./lib.js');
+const { startServer, post, frameModule, rawRequest, get, tempDir } = require('./lib.js');
 
 const SOURCE_DIR = process.env.SHADERJIT_SOURCE_DIR;
 
@@ -36,9 +36,10 @@ function makeSceneFolder() {
   return { dir, outside };
 }
 
-let server, folder, session;
+let server, folder, session, parseFrame;
 
 test.before(async () => {
+  ({ parseFrame } = await frameModule());
   folder = makeSceneFolder();
   server = await startServer([path.join(folder.dir, 'scene.json'), '--max-sessions', '3']);
   const r = await post(server, '/api/session', {});
@@ -65,7 +66,8 @@ async function assertAlive() {
 
 test('serves the embedded page and nothing else', async () => {
   for (const [target, type] of [['/', 'text/html'], ['/index.html', 'text/html'],
-                                ['/app.js', 'text/javascript'], ['/style.css', 'text/css']]) {
+                                ['/app.js', 'text/javascript'], ['/frame.mjs', 'text/javascript'],
+                                ['/style.css', 'text/css']]) {
     const r = await get(server.port, target);
     assert.equal(r.status, 200, target);
     assert.match(r.head, new RegExp('Content-Type: ' + type), target);

@@ -1,6 +1,7 @@
 // Helpers for the viewer tests: start `shaderjit serve` on a free port,
 // talk to it (fetch, and raw sockets for request lines fetch would
-// normalize), run `shaderjit render`, decode PNGs.
+// normalize), run `shaderjit render`, decode PNGs, import the page's frame
+// module.
 'use strict';
 
 const { spawn, execFile } = require('node:child_process');
@@ -8,6 +9,7 @@ const fs = require('node:fs');
 const net = require('node:net');
 const os = require('node:os');
 const path = require('node:path');
+const { pathToFileURL } = require('node:url');
 
 const TOOL = process.env.SHADERJIT_TOOL;
 if (!TOOL)
@@ -73,12 +75,10 @@ async function post(server, route, body, { raw = false, headers = {} } = {}) {
   return out;
 }
 
-/// Splits a binary frame (u32 header length N, pixels, N bytes of JSON
-/// header) into its header and pixel bytes.
-function parseFrame(buf) {
-  const n = buf.readUInt32LE(0);
-  const header = JSON.parse(buf.subarray(buf.length - n).toString('utf8'));
-  return { header, pixels: buf.subarray(4, buf.length - n) };
+/// The page's own frame module (parseFrame, placeObjectPixels,
+/// PreviewQuality), which the tests use as the page does.
+function frameModule() {
+  return import(pathToFileURL(path.join(__dirname, '../../tools/shaderjit/web/frame.mjs')).href);
 }
 
 /// Sends Text verbatim on a fresh connection; resolves with the status
@@ -167,6 +167,6 @@ function tempDir(prefix) {
 }
 
 module.exports = {
-  TOOL, startServer, post, parseFrame, rawRequest, get, runTool, renderPng,
+  TOOL, startServer, post, frameModule, rawRequest, get, runTool, renderPng,
   countMismatches, tempDir,
 };
