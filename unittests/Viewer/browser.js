@@ -88,4 +88,91 @@ async function waitForReader(page, params, timeoutMs = 120000) {
   await page.evaluate(() => window.viewer.idle());
 }
 
-module.exports = { CHROMIUM, ARGS, haveChromium, launch, canvasPixels, selectObject, waitForReader };
+/// Emulates a link between the page and the server (CDP
+/// Network.emulateNetworkConditions): Mbits/s each way and LatencyMs added
+/// to every request; null restores the loopback.
+async function throttle(page, link) {
+  if (!page.sjCDP) {
+    page.sjCDP = await page.context().newCDPSession(page);
+    await page.sjCDP.send('Network.enable');
+  }
+  const bytesPerSecond = link ? link.mbits * 1e6 / 8 : -1;
+  await page.sjCDP.send('Network.emulateNetworkConditions', {
+    offline: false, latency: link ? link.latencyMs : 0,
+    downloadThroughput: bytesPerSecond, uploadThroughput: bytesPerSecond,
+  });
+}
+
+/// Turns the page's drag previews on or off (its setting).
+async function setPreviews(page, on) {
+  await page.setChecked('#previews', on);
+  if (await page.evaluate(() => window.viewer.previews) !== on)
+    throw new Error('the previews setting did not change');
+}
+
+/// Grabs the slider of Param with the mouse (the specialization compiles;
+/// waits for the reader), then drags it back and forth across 60% of its
+/// range for Seconds with real mouse events, releases it and waits until
+/// the page is idle. Resolves with the updates that arrived during the drag
+/// (viewer.history entries), the seconds it lasted and the mouse moves.
+async function dragSlider(page, param, { seconds = 5, phase = 0 } = {}) {
+  const slider = page.locator(`input[type=range][data-param=${param}]`);
+  await slider.scrollIntoViewIfNeeded();
+  const box = await slider.boundingBox();
+  const y = box.y + box.height / 2;
+  const mid = box.x + box.width * 0.5, amp = box.width * 0.3;
+  const at = (t) => mid + amp * Math.sin(t * Math.PI + phase);
+  await page.mouse.move(at(0), y);
+  await page.mouse.down();
+  await page.mouse.move(at(0) + 2, y);
+  await waitForReader(page, [param]);
+  const before = await page.evaluate(() => window.viewer.history.length);
+  const t0 = Date.now();
+  let moves = 0;
+  // Back and forth every 2 seconds, a move every 8 ms as a 125 Hz mouse
+  // sends them: without waiting for the page to take the last one (the
+  // browser coalesces the moves a busy page has not taken yet).
+  const cdp = await page.context().newCDPSession(page);
+  const sent = [];
+  while (Date.now() - t0 < seconds * 1000) {
+    sent.push(cdp.send('Input.dispatchMouseEvent', {
+      type: 'mouseMoved', x: at((Date.now() - t0) / 1000), y, button: 'left', buttons: 1,
+    }));
+    moves++;
+    await new Promise((r) => setTimeout(r, t0 + moves * 8 - Date.now()));
+  }
+  await Promise.all(sent);
+  await cdp.detach();
+  const elapsed = (Date.now() - t0) / 1000;
+  const frames = await page.evaluate((n) => window.viewer.history.slice(n), before);
+  await page.mouse.up();
+  await page.evaluate(() => window.viewer.idle());
+  return { frames, elapsed, moves };
+}
+
+function median(v) {
+  const s = [...v].sort((a, b) => a - b);
+  return s.length ? s[s.length >> 1] : NaN;
+}
+
+/// One line on a drag: updates/s, then medians per update.
+function describeDrag({ frames, elapsed }) {
+  const m = (k) => median(frames.map((f) => f[k])).toFixed(1);
+  const previews = frames.filter((f) => f.preview).length;
+  const kB = (median(frames.map((f) => f.bytes)) / 1e3).toFixed(0);
+  // From an answer to the next request: waiting for a move, and the page.
+  const gaps = frames.slice(1).map((f, k) => f.sentAt - frames[k].sentAt - frames[k].fetchMs);
+  return `${(frames.length / elapsed).toFixed(1)} updates/s (${frames.length} in ` +
+         `${elapsed.toFixed(1)} s, ${previews} previews), median ${kB} kB, ` +
+         `reader ${m('shadeMs')} ms, setValue ${m('sessionMs')} ms, server ${m('serverMs')} ms, ` +
+         `encoding ${m('encodeMs')} ms, request to ArrayBuffer ${m('fetchMs')} ms ` +
+         `(transfer ${m('transferMs')} ms), ` +
+         `drawing ${m('drawMs')} ms, answer to next request ${median(gaps).toFixed(1)} ms` +
+         (previews ? `, JPEG quality ${median(frames.filter((f) => f.preview).map((f) => f.quality))}` +
+                     ` scale ${median(frames.filter((f) => f.preview).map((f) => f.scale))}` : '');
+}
+
+module.exports = {
+  CHROMIUM, ARGS, haveChromium, launch, canvasPixels, selectObject, waitForReader,
+  throttle, setPreviews, dragSlider, median, describeDrag,
+};

@@ -138,23 +138,42 @@ PreviewEncoder::PreviewEncoder() : Handle(tjInitCompress()) {
 PreviewEncoder::~PreviewEncoder() { tjDestroy(Handle); }
 
 size_t PreviewEncoder::append(const Image &Img, Rect R, int Quality,
-                              std::string &Body) {
+                              int Scale, std::string &Body) {
   const SRGBEncoder &Enc = SRGBEncoder::get();
-  RGB.resize(size_t(R.W) * R.H * 3);
-  tbb::parallel_for(tbb::blocked_range<int>(0, R.H, 16),
+  Scale = std::clamp(Scale, 1, PreviewMaxScale);
+  int W = (R.W + Scale - 1) / Scale, H = (R.H + Scale - 1) / Scale;
+  RGB.resize(size_t(W) * H * 3);
+  auto EncodeRow = [&](int J) {
+    uint8_t *Out = &RGB[size_t(J) * W * 3];
+    if (Scale == 1) {
+      const float *In = &Img.RGB[(size_t(R.Y + J) * Img.Width + R.X) * 3];
+      for (size_t K = 0, N = size_t(W) * 3; K != N; ++K)
+        Out[K] = Enc(In[K]);
+      return;
+    }
+    // The mean of the block's pixels inside R, in linear light.
+    int Y0 = R.Y + J * Scale, Y1 = std::min(Y0 + Scale, R.Y + R.H);
+    for (int I = 0; I < W; ++I) {
+      int X0 = R.X + I * Scale, X1 = std::min(X0 + Scale, R.X + R.W);
+      float Sum[3] = {0, 0, 0};
+      for (int Y = Y0; Y < Y1; ++Y)
+        for (int X = X0; X < X1; ++X)
+          for (int C = 0; C < 3; ++C)
+            Sum[C] += Img.RGB[(size_t(Y) * Img.Width + X) * 3 + C];
+      float Inv = 1.0f / float((Y1 - Y0) * (X1 - X0));
+      for (int C = 0; C < 3; ++C)
+        Out[I * 3 + C] = Enc(Sum[C] * Inv);
+    }
+  };
+  tbb::parallel_for(tbb::blocked_range<int>(0, H, 8),
                     [&](const tbb::blocked_range<int> &Rows) {
-                      for (int J = Rows.begin(); J != Rows.end(); ++J) {
-                        const float *In =
-                            &Img.RGB[(size_t(R.Y + J) * Img.Width + R.X) * 3];
-                        uint8_t *Out = &RGB[size_t(J) * R.W * 3];
-                        for (size_t K = 0, N = size_t(R.W) * 3; K != N; ++K)
-                          Out[K] = Enc(In[K]);
-                      }
+                      for (int J = Rows.begin(); J != Rows.end(); ++J)
+                        EncodeRow(J);
                     });
   unsigned char *Jpeg = nullptr;
   unsigned long Size = 0;
   int Q = std::clamp(Quality, PreviewMinQuality, PreviewMaxQuality);
-  if (tjCompress2(Handle, RGB.data(), R.W, 0, R.H, TJPF_RGB, &Jpeg, &Size,
+  if (tjCompress2(Handle, RGB.data(), W, 0, H, TJPF_RGB, &Jpeg, &Size,
                   TJSAMP_420, Q, TJFLAG_FASTDCT) != 0) {
     tjFree(Jpeg);
     throw std::runtime_error(std::string("JPEG encoding failed: ") +

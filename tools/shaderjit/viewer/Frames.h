@@ -65,8 +65,10 @@ private:
 };
 
 /// The JPEG qualities a preview may ask for: below the floor, the texture's
-/// edges and the object's silhouette blur into blocks.
-constexpr int PreviewMinQuality = 30, PreviewMaxQuality = 90;
+/// edges and the object's silhouette blur into blocks. A preview may also
+/// have half the resolution (Scale 2: each of its pixels the mean of 2x2).
+constexpr int PreviewMinQuality = 30, PreviewMaxQuality = 90,
+              PreviewMaxScale = 2;
 
 /// Encodes previews: a rectangle of the image as a baseline JPEG (4:2:0).
 class PreviewEncoder {
@@ -77,9 +79,11 @@ public:
   PreviewEncoder &operator=(const PreviewEncoder &) = delete;
 
   /// Appends the rectangle R of Img (inside it, not empty) as a JPEG of
-  /// Quality (PreviewMinQuality to PreviewMaxQuality) to Body; returns its
-  /// size in bytes.
-  size_t append(const Image &Img, Rect R, int Quality, std::string &Body);
+  /// Quality (PreviewMinQuality to PreviewMaxQuality) and 1/Scale of its
+  /// resolution (ceil(R.W / Scale) x ceil(R.H / Scale)) to Body; returns
+  /// its size in bytes.
+  size_t append(const Image &Img, Rect R, int Quality, int Scale,
+                std::string &Body);
 
 private:
   void *Handle; ///< TurboJPEG's compressor

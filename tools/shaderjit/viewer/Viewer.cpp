@@ -269,7 +269,8 @@ json Viewer::state(const ViewerSession &V) const {
                                                                .filename()
                                                                .string())},
           {"maxSessions", MaxSessions},
-          {"previewQuality", {PreviewMinQuality, PreviewMaxQuality}}};
+          {"previewQuality", {PreviewMinQuality, PreviewMaxQuality}},
+          {"previewMaxScale", PreviewMaxScale}};
 }
 
 json Viewer::frameHeader(const ViewerSession &V) const {
@@ -306,13 +307,13 @@ json Viewer::frameHeader(const ViewerSession &V) const {
 ///    the id mask ("rgb8-object"; x, y, w, h is their bounding rectangle),
 ///    or only those that changed when the page holds (Have) the last exact
 ///    frame sent ("rgb8-delta");
-///  - Preview: the object's bounding rectangle as a JPEG of Quality
-///    ("jpeg"), which the page masks with the id mask; the last exact frame
-///    stays what the next delta builds on;
+///  - Preview: the object's bounding rectangle as a JPEG of Look ("jpeg"),
+///    which the page masks with the id mask; the last exact frame stays
+///    what the next delta builds on;
 ///  - None: nothing (a frame that only reports the state).
 void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
-                       uint64_t Have, int Quality, Clock::time_point Start,
-                       httplib::Response &Res) {
+                       uint64_t Have, PreviewLook Look,
+                       Clock::time_point Start, httplib::Response &Res) {
   const GBuffer &G = V.S->gbuffer();
   if (What == Pixels::Preview && V.SelRect.W == 0)
     What = Pixels::Object; // nothing visible to preview
@@ -322,6 +323,7 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
   std::string Body = beginFrame();
   const char *Format = "rgb8-object";
   size_t Count = 0;
+  auto T0 = Clock::now();
   if (What == Pixels::Whole) {
     Count = G.pixelCount();
     appendRGBA(V.S->image(), Body);
@@ -340,12 +342,14 @@ void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
     V.ExactStale = false;
   } else if (What == Pixels::Preview) {
     Count = V.SelPixels.size();
-    V.Preview.append(V.S->image(), R, Quality, Body);
+    V.Preview.append(V.S->image(), R, Look.Quality, Look.Scale, Body);
     Format = "jpeg";
-    Header["quality"] = Quality;
+    Header["quality"] = Look.Quality;
+    Header["scale"] = Look.Scale;
     Header["changed"] = Count;
     V.ExactStale = true;
   }
+  Header["encodeMs"] = msSince(T0);
   Header["preview"] = What == Pixels::Preview;
   Header["x"] = R.X;
   Header["y"] = R.Y;
@@ -402,7 +406,7 @@ void Viewer::handleFrame(const json &B, httplib::Response &Res) {
   auto T0 = Clock::now();
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
-  sendFrame(*V, frameHeader(*V), Pixels::Whole, 0, 0, T0, Res);
+  sendFrame(*V, frameHeader(*V), Pixels::Whole, 0, {}, T0, Res);
 }
 
 /// The object id of every pixel (0: none, k: object k-1), one byte a pixel
@@ -463,11 +467,13 @@ void Viewer::handleSelect(const json &B, httplib::Response &Res) {
 }
 
 /// {session, params?: [names], values?: {name: number}, reshade?: bool,
-/// have?: seq, preview?: bool, quality?: int}: switches the parameter set
+/// have?: seq, preview?: bool, quality?: int, scale?: 1 | 2}: switches the
+/// parameter set
 /// when it differs (Session::selectParams; the compile runs in the
 /// background), sets the values (the reader, or the unspecialized shader
 /// while compiling, reshades the object) and answers the object's
-/// rectangle, exact or, with "preview", as a JPEG of "quality". With
+/// rectangle, exact or, with "preview", as a JPEG of "quality" at 1/"scale"
+/// of the resolution. With
 /// neither values nor reshade: the exact pixels when only previews showed
 /// the image so far, else a frame with an empty rectangle that only reports
 /// the state.
@@ -475,10 +481,12 @@ void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
   auto T0 = Clock::now();
   uint64_t Have = haveSeq(B);
   bool Preview = getBool(B, "preview", false);
-  int Quality = B.contains("quality")
-                    ? int(getInteger(B, "quality", PreviewMinQuality,
-                                     PreviewMaxQuality))
-                    : PreviewMaxQuality;
+  PreviewLook Look;
+  if (B.contains("quality"))
+    Look.Quality =
+        int(getInteger(B, "quality", PreviewMinQuality, PreviewMaxQuality));
+  if (B.contains("scale"))
+    Look.Scale = int(getInteger(B, "scale", 1, PreviewMaxScale));
   bool Reshade = getBool(B, "reshade", false);
   auto V = find(B);
   std::lock_guard<std::mutex> L(V->M);
@@ -533,7 +541,7 @@ void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
 
   if (Values.empty() && !Reshade) {
     Pixels What = !Preview && V->ExactStale ? Pixels::Object : Pixels::None;
-    return sendFrame(*V, frameHeader(*V), What, Have, Quality, T0, Res);
+    return sendFrame(*V, frameHeader(*V), What, Have, Look, T0, Res);
   }
 
   // The values were checked above, so a failure here is the background
@@ -544,8 +552,8 @@ void Viewer::handleUpdate(const json &B, httplib::Response &Res) {
   recover(*V, St);
   json H = frameHeader(*V);
   H["sessionMs"] = SessionMs;
-  sendFrame(*V, H, Preview ? Pixels::Preview : Pixels::Object, Have, Quality,
-            T0, Res);
+  sendFrame(*V, H, Preview ? Pixels::Preview : Pixels::Object, Have, Look, T0,
+            Res);
 }
 
 void Viewer::handleReset(const json &B, httplib::Response &Res) {
@@ -555,7 +563,7 @@ void Viewer::handleReset(const json &B, httplib::Response &Res) {
   std::lock_guard<std::mutex> L(V->M);
   selectedIndex(*V);
   recover(*V, V->S->resetValues());
-  sendFrame(*V, frameHeader(*V), Pixels::Object, Have, 0, T0, Res);
+  sendFrame(*V, frameHeader(*V), Pixels::Object, Have, {}, T0, Res);
 }
 
 /// {session, width, height}: a new G-buffer at that size (a new Session),

@@ -64,6 +64,12 @@ struct ShaderRef {
 /// What a frame carries (see Viewer::sendFrame).
 enum class Pixels { None, Object, Preview, Whole };
 
+/// How a preview looks: its JPEG quality and 1/Scale of the resolution.
+struct PreviewLook {
+  int Quality = PreviewMaxQuality;
+  int Scale = 1;
+};
+
 /// One tab's state: a shaderjit::Session and what the page needs besides.
 struct ViewerSession {
   std::mutex M; ///< held for every request on the session
@@ -132,7 +138,8 @@ private:
   json describeObject(const ViewerSession &V, size_t K) const;
   json frameHeader(const ViewerSession &V) const;
   void sendFrame(ViewerSession &V, json Header, Pixels What, uint64_t Have,
-                 int Quality, Clock::time_point Start, httplib::Response &Res);
+                 PreviewLook Look, Clock::time_point Start,
+                 httplib::Response &Res);
   /// Records what shaded the frame just shaded.
   void shaded(ViewerSession &V);
   /// Reshades with the unspecialized shader when Status (a shading's)

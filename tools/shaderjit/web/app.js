@@ -14,6 +14,10 @@ const canvas = $('image');
 const ctx = canvas.getContext('2d');
 const outline = $('outline');
 const octx = outline.getContext('2d');
+// Under the image: previews show through the selected object's pixels,
+// which are cut out of the image (made transparent) while they do.
+const preview = $('preview');
+const pctx = preview.getContext('2d');
 
 const SIZES = [[320, 243], [640, 486], [960, 540], [1280, 720],
                [1920, 1080], [2560, 1440], [3840, 2160]];
@@ -32,6 +36,7 @@ const viewer = {
   history: [],        // the last updates' timings (for drag-rate.js)
   previews: localStorage.getItem('shaderjit-previews') !== 'off',
   showingPreview: false,  // the canvas shows a preview, not exact pixels
+  cutOut: null,       // then: the object's pixels and rectangle cut out
   quality: null,      // PreviewQuality, from the state's range
 };
 window.viewer = viewer;
@@ -142,7 +147,7 @@ viewer.idle = () => new Promise((resolve) => {
     resolve();
   else
     idleWaiters.push(resolve);
-});
+}).then(() => drawing);
 
 async function withSession(fn) {
   try {
@@ -188,9 +193,8 @@ async function startSession(body) {
 /// id mask.
 async function loadImage(st) {
   viewer.state = st;
-  const [qmin, qmax] = st.previewQuality;
-  if (!viewer.quality || viewer.quality.min !== qmin || viewer.quality.max !== qmax)
-    viewer.quality = new PreviewQuality(qmin, qmax);
+  if (!viewer.quality)
+    viewer.quality = new PreviewQuality(st.previewQuality, st.previewMaxScale);
   if (canvas.width !== st.width || canvas.height !== st.height) {
     canvas.width = outline.width = st.width;
     canvas.height = outline.height = st.height;
@@ -200,7 +204,7 @@ async function loadImage(st) {
     api('ids', {session: viewer.session}, true),
   ]);
   viewer.frameData = new ImageData(st.width, st.height);
-  await applyFrame(parseFrame(frame), false);
+  await present(parseFrame(frame), false);
   const f = parseFrame(ids);
   viewer.ids = f.header.bytes === 1 ? f.pixels : new Uint16Array(f.pixels.slice().buffer);
   indexSelection();
@@ -222,7 +226,7 @@ function fit() {
   const availH = Math.max(120, window.innerHeight - top - below);
   const scale = Math.min(availW / canvas.width, availH / canvas.height);
   const w = Math.floor(canvas.width * scale), h = Math.floor(canvas.height * scale);
-  for (const c of [canvas, outline]) {
+  for (const c of [canvas, outline, preview]) {
     c.style.width = w + 'px';
     c.style.height = h + 'px';
   }
@@ -240,9 +244,9 @@ window.addEventListener('resize', () => {
 /// an "rgb8-object" frame go.
 function indexSelection() {
   const st = viewer.state, ids = viewer.ids;
+  showExact();
   viewer.selIndex = null;
   viewer.seq = 0;
-  viewer.mask = null;
   if (!st || st.selected === null || !ids)
     return;
   const id = st.selected + 1;
@@ -265,42 +269,40 @@ function adoptState(st) {
 
 // ------------------------------------------------------------------ frames
 
-/// The selected object's pixels opaque, the rest transparent: what a
-/// preview is cut out with (made on the first preview of a selection).
-function previewMask() {
-  if (!viewer.mask) {
-    const m = document.createElement('canvas');
-    m.width = canvas.width;
-    m.height = canvas.height;
-    const mctx = m.getContext('2d');
-    const img = mctx.createImageData(m.width, m.height);
-    const px = new Uint32Array(img.data.buffer);
-    for (const k of viewer.selIndex)
-      px[k] = 0xFFFFFFFF;
-    mctx.putImageData(img, 0, 0);
-    viewer.mask = m;
-  }
-  return viewer.mask;
-}
-
-const scratch = document.createElement('canvas');
-const sctx = scratch.getContext('2d');
-
-/// Draws a JPEG preview of the object's rectangle onto the canvas, the
-/// object's pixels only; viewer.frameData keeps the exact pixels.
+/// Draws a JPEG preview of the object's rectangle under the image, and
+/// cuts the object out of the image so that the preview shows;
+/// viewer.frameData keeps the exact colours. The preview canvas has the
+/// preview's resolution (1/scale of the image's) and is scaled with the
+/// image when the page is drawn, so a preview is drawn unscaled.
 async function drawPreview(h, pixels) {
   const bitmap = await createImageBitmap(new Blob([pixels], {type: 'image/jpeg'}));
-  if (scratch.width !== h.w || scratch.height !== h.h) {
-    scratch.width = h.w;
-    scratch.height = h.h;
+  const s = h.scale || 1;
+  const w = Math.ceil(canvas.width / s), ht = Math.ceil(canvas.height / s);
+  if (preview.width !== w || preview.height !== ht) {
+    preview.width = w;
+    preview.height = ht;
   }
-  sctx.globalCompositeOperation = 'copy';
-  sctx.drawImage(bitmap, 0, 0);
-  sctx.globalCompositeOperation = 'destination-in';
-  sctx.drawImage(previewMask(), h.x, h.y, h.w, h.h, 0, 0, h.w, h.h);
-  ctx.drawImage(scratch, h.x, h.y);
+  pctx.drawImage(bitmap, Math.floor(h.x / s), Math.floor(h.y / s));
   bitmap.close();
-  viewer.showingPreview = true;
+  if (!viewer.showingPreview) {
+    const data = viewer.frameData.data;
+    for (const k of viewer.selIndex)
+      data[(k << 2) + 3] = 0;
+    ctx.putImageData(viewer.frameData, 0, 0, h.x, h.y, h.w, h.h);
+    viewer.cutOut = {index: viewer.selIndex, x: h.x, y: h.y, w: h.w, h: h.h};
+    viewer.showingPreview = true;
+  }
+}
+
+/// Puts the exact pixels back where a preview showed.
+function showExact() {
+  if (!viewer.showingPreview)
+    return;
+  const c = viewer.cutOut, data = viewer.frameData.data;
+  for (const k of c.index)
+    data[(k << 2) + 3] = 255;
+  ctx.putImageData(viewer.frameData, 0, 0, c.x, c.y, c.w, c.h);
+  viewer.showingPreview = false;
 }
 
 function countFrame() {
@@ -309,6 +311,16 @@ function countFrame() {
   viewer.updateTimes.push(now);
   while (viewer.updateTimes.length && viewer.updateTimes[0] < now - 1000)
     viewer.updateTimes.shift();
+}
+
+/// The frames' drawing, in the order they arrived: a preview decodes while
+/// the next request is in flight; an exact frame is drawn before its
+/// request ends.
+let drawing = Promise.resolve();
+
+function present(f, count) {
+  drawing = drawing.then(() => applyFrame(f, count)).catch(onError);
+  return drawing;
 }
 
 async function applyFrame(f, count) {
@@ -323,9 +335,11 @@ async function applyFrame(f, count) {
     // frame next time.
     viewer.seq = 0;
     enqueue(() => withSession(async () =>
-      applyFrame(parseFrame(await api('frame', {session: viewer.session}, true)), false)));
+      present(parseFrame(await api('frame', {session: viewer.session}, true)), false)));
     return;
   }
+  if (h.format !== 'jpeg')
+    showExact();
   if (h.format === 'rgba8' && h.count === data.length / 4) {
     data.set(f.pixels.subarray(0, h.count * 4));
   } else if (h.format === 'rgb8-object' || h.format === 'rgb8-delta') {
@@ -338,7 +352,6 @@ async function applyFrame(f, count) {
       await drawPreview(h, f.pixels);
     } else {
       ctx.putImageData(viewer.frameData, 0, 0, h.x, h.y, h.w, h.h);
-      viewer.showingPreview = false;
     }
     if (count)
       countFrame();
@@ -362,33 +375,38 @@ async function sendUpdate(p) {
     body.have = viewer.seq;
   if (p.preview) {
     body.preview = true;
-    body.quality = viewer.quality.quality;
+    body.quality = viewer.quality.level.quality;
+    body.scale = viewer.quality.level.scale;
   }
   const got = await withSession(() => apiFrame('update', body));
   if (!got)
     return;
   const {buf, fetchMs} = got;
-  const t1 = performance.now();
+  const sentAt = performance.now() - fetchMs;
   const f = parseFrame(buf);
-  await applyFrame(f, true);
-  const drawMs = performance.now() - t1;
-  viewer.timing = {fetchMs, drawMs};
   const h = f.header;
-  if (h.count) {
+  await drawing;  // at most one frame drawing behind the requests
+  const t1 = performance.now();
+  const drawn = present(f, true).then(() => {
+    const drawMs = performance.now() - t1;
+    viewer.timing = {fetchMs, drawMs};
+    if (!h.count)
+      return;
     const transferMs = got.transferMs ?? Math.max(0, fetchMs - h.serverMs);
-    viewer.quality.record({bytes: buf.byteLength, transferMs,
-                           otherMs: fetchMs - transferMs + drawMs,
-                           preview: h.preview});
-    viewer.history.push({fetchMs, drawMs, transferMs,
+    if (h.preview)
+      viewer.quality.record({fetchMs, encodeMs: h.encodeMs, transferMs, drawMs});
+    viewer.history.push({sentAt, fetchMs, drawMs, transferMs, encodeMs: h.encodeMs,
                          serverMs: h.serverMs, sessionMs: h.sessionMs,
                          shadeMs: h.shadeMs, changed: h.changed, count: h.count,
                          format: h.format, bytes: buf.byteLength,
-                         preview: h.preview, quality: h.quality,
+                         preview: h.preview, quality: h.quality, scale: h.scale,
                          specialized: h.specialized});
     if (viewer.history.length > 1000)
       viewer.history.shift();
-  }
-  onHeader(f.header, performance.now() - (t1 - fetchMs));
+  });
+  if (!h.preview)
+    await drawn;
+  onHeader(h, fetchMs);
 }
 
 function onHeader(h, tripMs) {
@@ -448,7 +466,8 @@ function renderStats(h, tripMs) {
   $('st-rate').textContent = String(viewer.updateTimes.length);
   if (h.w > 0)
     $('st-frame').textContent = h.preview
-      ? 'preview (JPEG, quality ' + h.quality + ')'
+      ? 'preview (JPEG, quality ' + h.quality +
+      (h.scale > 1 ? ', 1/' + h.scale + ' of the resolution' : '') + ')'
       : 'exact (' + h.format + ')';
   if (tripMs !== undefined)
     $('st-trip').textContent = fmt(tripMs) + ' (server ' + fmt(h.serverMs) + ')';
@@ -710,7 +729,7 @@ $('reset').addEventListener('click', () => {
     const t0 = performance.now();
     const f = parseFrame(await api('reset', {session: viewer.session,
                                              have: viewer.seq || undefined}, true));
-    await applyFrame(f, true);
+    await present(f, true);
     activeParam = null;
     onHeader(f.header, performance.now() - t0);
   }));

@@ -43,54 +43,55 @@ export function placeObjectPixels(data, index, header, pixels) {
   }
 }
 
-/// The JPEG quality of the next preview, from what the last updates cost:
-/// the bytes a frame may have are the measured throughput (bytes over the
-/// time their transfer took) times what is left of the period after the
-/// rest of a round trip (request, server, drawing). The quality steps down
-/// while previews are over that and up while well under, within the
-/// server's range (whose floor keeps edges readable).
+/// How the next preview looks ({scale, quality}: 1/scale of the
+/// resolution, JPEG quality), from what the last updates cost. A look's
+/// cost is what it adds to an update: the server's encoding, the transfer
+/// (its bytes over the link's throughput) and the page's decoding; the rest
+/// of a round trip (request, shading, latency) does not depend on it. The
+/// cost may take what is left of the period (40 ms: 25 updates/s) after
+/// that rest, and at least MinCostMs. The look steps down a ladder, ordered
+/// by size, while it costs more, and up while it costs well under and the
+/// next step did not cost more when last tried (a step's cost is forgotten
+/// after a while, so a faster link is found again). The floor, half the
+/// resolution at quality 50, keeps edges readable.
 export class PreviewQuality {
-  constructor(min, max, {periodMs = 40, samples = 8} = {}) {
-    this.min = min;
-    this.max = max;
-    this.quality = max;
+  constructor([minQuality, maxQuality], maxScale,
+              {periodMs = 40, minCostMs = 10, forgetAfter = 40} = {}) {
+    const q = (v) => Math.min(maxQuality, Math.max(minQuality, v));
+    this.ladder = [];
+    if (maxScale >= 2)
+      for (const quality of [50, 70, 90])
+        this.ladder.push({scale: 2, quality: q(quality)});
+    for (const quality of [40, 60, 75, 90])
+      this.ladder.push({scale: 1, quality: q(quality)});
+    this.step = this.ladder.length - 1;
     this.periodMs = periodMs;
-    this.samples = samples;
-    this.recent = [];  // {bytes, transferMs, otherMs}
+    this.minCostMs = minCostMs;
+    this.forgetAfter = forgetAfter;
+    this.costs = this.ladder.map(() => null);  // {ms, at}, per step
+    this.updates = 0;
   }
 
-  /// Bytes/ms over the recent updates.
-  throughput() {
-    let bytes = 0, ms = 0;
-    for (const s of this.recent) {
-      bytes += s.bytes;
-      ms += Math.max(s.transferMs, 0.25);
+  get level() { return this.ladder[this.step]; }
+
+  /// Records a preview's timings: the round trip (fetchMs), the server's
+  /// encoding (encodeMs), the transfer of the body (transferMs) and the
+  /// decoding and drawing (drawMs). Returns the next look.
+  record({fetchMs, encodeMs, transferMs, drawMs}) {
+    const costMs = encodeMs + transferMs + drawMs;
+    const budget = Math.max(this.minCostMs,
+                            this.periodMs - (fetchMs - encodeMs - transferMs));
+    const n = ++this.updates;
+    this.costs[this.step] = {ms: costMs, at: n};
+    const known = (k) => this.costs[k] && n - this.costs[k].at < this.forgetAfter
+      ? this.costs[k].ms : null;
+    if (costMs > budget) {
+      this.step = Math.max(0, this.step - (costMs > 2 * budget ? 2 : 1));
+    } else if (costMs < 0.6 * budget && this.step + 1 < this.ladder.length) {
+      const next = known(this.step + 1);
+      if (next === null || next <= budget)
+        this.step++;
     }
-    return ms > 0 ? bytes / ms : Infinity;
-  }
-
-  /// The bytes a preview may have.
-  budget() {
-    const other = this.recent.map((s) => s.otherMs).sort((a, b) => a - b);
-    const otherMs = other.length ? other[other.length >> 1] : 0;
-    return this.throughput() * Math.max(2, this.periodMs - otherMs);
-  }
-
-  /// Records an update: its bytes, the time their transfer took, the rest
-  /// of its round trip, and whether it was a preview (only a preview's size
-  /// says how its quality fares).
-  record({bytes, transferMs, otherMs, preview}) {
-    this.recent.push({bytes, transferMs, otherMs});
-    if (this.recent.length > this.samples)
-      this.recent.shift();
-    if (!preview)
-      return this.quality;
-    const budget = this.budget();
-    const step = bytes > 2 * budget ? 20 : 5;
-    if (bytes > budget)
-      this.quality = Math.max(this.min, this.quality - step);
-    else if (bytes < 0.6 * budget)
-      this.quality = Math.min(this.max, this.quality + 5);
-    return this.quality;
+    return this.level;
   }
 }
