@@ -1,8 +1,9 @@
 // Launching headless Chromium for the viewer tests and scripts.
 'use strict';
 
+const assert = require('node:assert/strict');
 const fs = require('node:fs');
-const { tempDir } = require('./lib.js');
+const { tempDir, renderPng, countMismatches } = require('./lib.js');
 
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 
@@ -60,6 +61,30 @@ async function canvasPixels(page) {
     return btoa(s);
   });
   return Buffer.from(b64, 'base64');
+}
+
+/// Asserts that the canvas equals, pixel for pixel, what `shaderjit render`
+/// writes at the page's size for the values the page holds (--set for each
+/// that differs from the scene's).
+async function expectCanvasIsRender(page) {
+  const { width, height, sets } = await page.evaluate(() => {
+    const st = window.viewer.state;
+    const sets = [];
+    for (const o of st.objects)
+      o.params.forEach((p, i) => {
+        if (o.values[i] !== o.initial[i])
+          sets.push(`${o.name}.${p.name}=${o.values[i]}`);
+      });
+    return { width: st.width, height: st.height, sets };
+  });
+  const canvas = await canvasPixels(page);
+  const png = await renderPng(['--width', String(width), '--height', String(height),
+                               ...sets.flatMap((s) => ['--set', s])]);
+  assert.equal(png.width, width);
+  assert.equal(png.height, height);
+  const bad = countMismatches(canvas, png.data);
+  assert.equal(bad, 0, `${bad} of ${width * height} pixels differ from shaderjit render ` +
+                       sets.map((s) => '--set ' + s).join(' '));
 }
 
 /// Clicks the image at a pixel of the named object; resolves once the
@@ -173,6 +198,6 @@ function describeDrag({ frames, elapsed }) {
 }
 
 module.exports = {
-  CHROMIUM, ARGS, haveChromium, launch, canvasPixels, selectObject, waitForReader,
-  throttle, setPreviews, dragSlider, median, describeDrag,
+  CHROMIUM, ARGS, haveChromium, launch, canvasPixels, expectCanvasIsRender, selectObject,
+  waitForReader, throttle, setPreviews, dragSlider, median, describeDrag,
 };

@@ -10,9 +10,9 @@ const test = require('node:test');
 const assert = require('node:assert/strict');
 const fs = require('node:fs');
 const path = require('node:path');
-const { startServer, renderPng, countMismatches, tempDir } = require('./lib.js');
-const { CHROMIUM, haveChromium, launch, canvasPixels, selectObject, waitForReader } =
-  require('./browser.js');
+const { startServer, countMismatches, tempDir } = require('./lib.js');
+const { CHROMIUM, haveChromium, launch, canvasPixels, expectCanvasIsRender, selectObject,
+        waitForReader, setPreviews } = require('./browser.js');
 
 if (!haveChromium()) {
   // ctest counts exit status 77 as skipped (SKIP_RETURN_CODE).
@@ -49,17 +49,6 @@ async function amplitude(page) {
   });
 }
 
-async function expectRender(page, width, height, value) {
-  const canvas = await canvasPixels(page);
-  const png = await renderPng(['--width', String(width), '--height', String(height),
-                               '--set', `floor.amplitude=${value}`]);
-  assert.equal(png.width, width);
-  assert.equal(png.height, height);
-  const bad = countMismatches(canvas, png.data);
-  assert.equal(bad, 0, `${bad} of ${width * height} pixels differ from shaderjit render ` +
-                       `--set floor.amplitude=${value}`);
-}
-
 test('drag the floor amplitude: the canvas equals shaderjit render', async () => {
   const { page } = browser;
   await page.goto(server.url + '/');
@@ -79,6 +68,8 @@ test('drag the floor amplitude: the canvas equals shaderjit render', async () =>
   });
   assert.ok(outlined > 100, `outline pixels: ${outlined}`);
 
+  // Exact frames only here (previews: the next test).
+  await setPreviews(page, false);
   const before = await canvasPixels(page);
   const slider = page.locator('input[type=range][data-param=amplitude]');
   const box = await slider.boundingBox();
@@ -101,7 +92,7 @@ test('drag the floor amplitude: the canvas equals shaderjit render', async () =>
   assert.equal(Number(await slider.inputValue()), value);
   const after = await canvasPixels(page);
   assert.ok(countMismatches(before, after) > 1000, 'the image did not change');
-  await expectRender(page, 320, 243, value);
+  await expectCanvasIsRender(page);
   // The drag's frames were deltas on the previous one, and full ones.
   const formats = await page.evaluate(() => window.viewer.formats);
   assert.ok(formats['rgb8-delta'] > 0 && formats['rgb8-object'] > 0, JSON.stringify(formats));
@@ -110,6 +101,42 @@ test('drag the floor amplitude: the canvas equals shaderjit render', async () =>
   assert.match(source, /cache reader/);
   assert.match(await page.textContent('#st-ratio'), /x$/);
   assert.match(await page.textContent('#st-cache'), /bytes\/pixel/);
+  assert.deepEqual(browser.errors, []);
+});
+
+test('previews while dragging, the exact pixels when the drag pauses and ends', async () => {
+  const { page } = browser;
+  await setPreviews(page, true);
+  const slider = page.locator('input[type=range][data-param=amplitude]');
+  const box = await slider.boundingBox();
+  const y = box.y + box.height / 2;
+  const x0 = box.x + box.width * 0.3;
+  const formats = () => page.evaluate(() => ({ ...window.viewer.formats }));
+  const before = await formats();
+  await page.mouse.move(x0, y);
+  await page.mouse.down();
+  for (let k = 1; k <= 20; k++) {
+    await page.mouse.move(x0 + box.width * 0.3 * k / 20, y);
+    await page.waitForTimeout(20);
+  }
+  // Held still: the exact pixels come within the pause.
+  await page.waitForFunction(() => !window.viewer.showingPreview, null, { timeout: 5000 });
+  await page.waitForTimeout(400);
+  await page.evaluate(() => window.viewer.idle());
+  const during = await formats();
+  assert.ok((during.jpeg || 0) > (before.jpeg || 0), 'no previews: ' + JSON.stringify(during));
+  assert.match(await page.textContent('#st-frame'), /^exact/);
+  await expectCanvasIsRender(page);
+  // Moved again and released: exact again.
+  for (let k = 1; k <= 10; k++) {
+    await page.mouse.move(x0 + box.width * 0.3 * (1 - k / 20), y);
+    await page.waitForTimeout(20);
+  }
+  await page.mouse.up();
+  await page.evaluate(() => window.viewer.idle());
+  assert.equal(await page.evaluate(() => window.viewer.showingPreview), false);
+  assert.match(await page.textContent('#st-frame'), /^exact/);
+  await expectCanvasIsRender(page);
   assert.deepEqual(browser.errors, []);
 });
 
@@ -151,7 +178,7 @@ test('reset, a new resolution, and a shader that does not compile', async () => 
   await page.evaluate(() => window.viewer.idle());
   assert.equal(await page.evaluate(() => document.getElementById('image').width), 640);
   assert.equal(await amplitude(page), 31.5);
-  await expectRender(page, 640, 486, 31.5);
+  await expectCanvasIsRender(page);
 
   // A shader from --shaders that does not compile: its diagnostics show.
   await page.selectOption('#shader-select', 'file:broken.c');

@@ -220,6 +220,55 @@ test('refuses unknown objects and parameters', async () => {
   await assertAlive();
 });
 
+test('previews: JPEGs that leave the exact frame alone, and their bad input', async () => {
+  const r0 = await post(server, '/api/select', { session, object: 'floor' });
+  assert.equal(r0.status, 200);
+  const update = async (body) => {
+    const r = await post(server, '/api/update', { session, ...body });
+    assert.equal(r.status, 200, JSON.stringify(body) + ': ' + r.buf);
+    return parseFrame(r.buf);
+  };
+  const exact = await update({ params: ['kd'], values: { kd: 0.3 } });
+  assert.equal(exact.header.format, 'rgb8-object');
+  assert.equal(exact.header.preview, false);
+  for (const [quality, scale] of [[30, 1], [90, 2]]) {
+    const p = await update({ values: { kd: 0.4 + quality / 1000 }, preview: true, quality, scale,
+                             have: exact.header.seq });
+    const h = p.header;
+    assert.equal(h.format, 'jpeg');
+    assert.equal(h.preview, true);
+    assert.equal(h.quality, quality);
+    assert.equal(h.scale, scale);
+    assert.deepEqual([p.pixels[0], p.pixels[1]], [0xFF, 0xD8]);
+    assert.ok(h.w > 0 && h.h > 0 && h.count > 0 && h.seq === undefined, JSON.stringify(h));
+  }
+  // No values after previews: the exact pixels, a delta on the last exact
+  // frame (the previews did not replace it).
+  const after = await update({ have: exact.header.seq });
+  assert.match(after.header.format, /^rgb8-(object|delta)$/);
+  if (after.header.format === 'rgb8-delta')
+    assert.equal(after.header.base, exact.header.seq);
+  assert.equal(after.header.values[6], 0.49);
+  // Then nothing more to send.
+  const idle = await update({ have: after.header.seq });
+  assert.equal(idle.header.count, 0);
+  assert.equal(idle.header.w, 0);
+
+  for (const body of [{ preview: 'yes' }, { preview: 1 }, { preview: null },
+                      { preview: true, quality: 29 }, { preview: true, quality: 91 },
+                      { preview: true, quality: 50.5 }, { preview: true, quality: '50' },
+                      { preview: true, scale: 0 }, { preview: true, scale: 3 },
+                      { preview: true, scale: 1.5 }, { preview: true, scale: [2] }]) {
+    const r = await post(server, '/api/update', { session, values: { kd: 0.5 }, ...body });
+    assert.equal(r.status, 400, JSON.stringify(body) + ': ' + r.buf);
+    assert.match(r.json.error, /preview|quality|scale/, JSON.stringify(body));
+  }
+  const st = (await post(server, '/api/state', { session })).json;
+  assert.deepEqual(st.previewQuality, [30, 90]);
+  assert.equal(st.previewMaxScale, 2);
+  await assertAlive();
+});
+
 test('serves concurrent clients without crashing or deadlocking', async () => {
   const t0 = Date.now();
   // More sessions than the cap (3): the oldest are evicted, their requests
