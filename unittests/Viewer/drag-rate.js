@@ -9,7 +9,11 @@
 //   NODE_PATH=build/unittests/Viewer/npm/node_modules \
 //   node unittests/Viewer/drag-rate.js [--width 1920 --height 1080]
 //        [--seconds 5] [--param amplitude] [--previews on|off]
-//        [--link 100,20] [--viewport 1600x1000] [--screenshot docs/viewer.png]
+//        [--link 100,20] [--in-flight 1] [--viewport 1600x1000]
+//        [--screenshot docs/viewer.webp]
+//
+// --in-flight 2 lets two preview updates overlap (the page's
+// viewer.maxInFlight): what a transport that pushes frames would gain.
 'use strict';
 
 const { startServer } = require('./lib.js');
@@ -19,6 +23,25 @@ const { launch, selectObject, throttle, setPreviews, dragSlider, describeDrag } 
 function option(name, fallback) {
   const k = process.argv.indexOf('--' + name);
   return k >= 0 ? process.argv[k + 1] : fallback;
+}
+
+/// Writes a screenshot of the page; a .webp one is encoded by Chromium
+/// (quality 0.5), a tenth of the PNG's size.
+async function screenshot(page, file) {
+  if (!file.endsWith('.webp'))
+    return page.screenshot({ path: file });
+  const png = (await page.screenshot()).toString('base64');
+  const url = await page.evaluate(async (data) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + data;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    c.getContext('2d').drawImage(img, 0, 0);
+    return c.toDataURL('image/webp', 0.5);
+  }, png);
+  require('node:fs').writeFileSync(file, Buffer.from(url.split(',')[1], 'base64'));
 }
 
 (async () => {
@@ -37,6 +60,7 @@ function option(name, fallback) {
     await page.evaluate(() => window.viewer.ready);
     await selectObject(page, 'floor');
     await setPreviews(page, previews);
+    await page.evaluate((n) => { window.viewer.maxInFlight = n; }, Number(option('in-flight', 1)));
     if (link) {
       const [mbits, latencyMs] = link.split(',').map(Number);
       await throttle(page, { mbits, latencyMs });
@@ -48,7 +72,7 @@ function option(name, fallback) {
                 (link ? `a ${link.replace(',', ' Mbit/s, ')} ms link` : 'loopback') + ':');
     console.log('  ' + describeDrag(drag));
     if (shot) {
-      await page.screenshot({ path: shot });
+      await screenshot(page, shot);
       console.log('  wrote ' + shot);
     }
   } finally {

@@ -38,6 +38,7 @@ const viewer = {
   showingPreview: false,  // the canvas shows a preview, not exact pixels
   cutOut: null,       // then: the object's pixels and rectangle cut out
   quality: null,      // PreviewQuality, from the state's range
+  maxInFlight: 1,     // see schedule()
 };
 window.viewer = viewer;
 
@@ -80,13 +81,18 @@ async function apiFrame(path, body) {
   return {buf, fetchMs, transferMs};
 }
 
-let busy = false;
+let busy = 0;         // requests running
+let busyPreviews = 0; // of which preview updates
 const queue = [];     // discrete actions, in order
 let pending = null;   // the coalesced update: {params, values, reshade, preview}
 let idleWaiters = [];
 
+/// Starts the next request when none runs. viewer.maxInFlight (1) lets
+/// that many preview updates overlap: not for use, only to measure what a
+/// transport that pushes frames would gain (docs/viewer.md).
 function schedule() {
-  if (busy)
+  const preview = !queue.length && pending !== null && pending.preview;
+  if (busy && !(preview && busy === busyPreviews && busy < viewer.maxInFlight))
     return;
   let job = null;
   if (queue.length) {
@@ -102,9 +108,11 @@ function schedule() {
     w.forEach((f) => f());
     return;
   }
-  busy = true;
+  busy++;
+  busyPreviews += preview;
   Promise.resolve().then(job).catch(onError).finally(() => {
-    busy = false;
+    busy--;
+    busyPreviews -= preview;
     schedule();
   });
 }
