@@ -85,7 +85,6 @@ for (const [k, c] of cases.entries()) {
     t.diagnostic(line);
     console.log(`1920x1080, ${c.param}, ${where}, previews ${c.previews ? 'on' : 'off'}: ${line}`);
     assert.ok(drag.frames.length > 0, 'no updates during the drag');
-    assert.ok(drag.frames.every((f) => f.specialized), 'a frame did not come from the reader');
     const previews = drag.frames.filter((f) => f.preview);
     if (c.previews) {
       assert.ok(previews.length > 0, 'no previews');

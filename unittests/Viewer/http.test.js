@@ -269,6 +269,32 @@ test('previews: JPEGs that leave the exact frame alone, and their bad input', as
   await assertAlive();
 });
 
+test('the page picks the preview look by its cost', async () => {
+  const { PreviewQuality } = await frameModule();
+  const q = new PreviewQuality([30, 90], 2);
+  assert.deepEqual(q.level, { scale: 1, quality: 90 });
+  // Expensive: the transfer alone takes the period. Down to the floor.
+  for (let k = 0; k < 10; k++)
+    q.record({ fetchMs: 80, encodeMs: 5, transferMs: 50, drawMs: 10 });
+  assert.deepEqual(q.level, { scale: 2, quality: 50 });
+  // Cheap: back up to the top, a step at a time, once the costs of the
+  // steps tried while it was expensive are forgotten.
+  let k = 0;
+  for (; k < 100 && !(q.level.quality === 90 && q.level.scale === 1); k++)
+    q.record({ fetchMs: 15, encodeMs: 1, transferMs: 1, drawMs: 2 });
+  assert.deepEqual(q.level, { scale: 1, quality: 90 });
+  assert.ok(k >= q.ladder.length - 1 && k <= q.forgetAfter + q.ladder.length, String(k));
+  // A step that cost too much is not tried again at once.
+  const r = new PreviewQuality([30, 90], 2);
+  r.record({ fetchMs: 60, encodeMs: 10, transferMs: 5, drawMs: 20 }); // 35 ms > 25: down
+  const low = r.level;
+  r.record({ fetchMs: 40, encodeMs: 2, transferMs: 1, drawMs: 2 });   // 5 ms: up?
+  assert.notDeepEqual(r.level, { scale: 1, quality: 90 });
+  assert.ok(r.ladder.indexOf(r.level) >= r.ladder.indexOf(low));
+  // Without half resolution (a server that has none), full resolution only.
+  assert.ok(new PreviewQuality([30, 90], 1).ladder.every((l) => l.scale === 1));
+});
+
 test('serves concurrent clients without crashing or deadlocking', async () => {
   const t0 = Date.now();
   // More sessions than the cap (3): the oldest are evicted, their requests

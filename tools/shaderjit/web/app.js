@@ -31,7 +31,8 @@ const viewer = {
   updateTimes: [],    // when they arrived (for updates/s)
   lastLoaderMs: null,
   error: null,
-  seq: 0,             // the last object frame applied (deltas build on it)
+  seq: 0,             // the last exact object frame applied (deltas build on it)
+  haveSeq: 0,         // the last one received: held once the frames before it are drawn
   formats: {},        // frames applied, by format
   history: [],        // the last updates' timings (for drag-rate.js)
   previews: localStorage.getItem('shaderjit-previews') !== 'off',
@@ -254,7 +255,7 @@ function indexSelection() {
   const st = viewer.state, ids = viewer.ids;
   showExact();
   viewer.selIndex = null;
-  viewer.seq = 0;
+  viewer.seq = viewer.haveSeq = 0;
   if (!st || st.selected === null || !ids)
     return;
   const id = st.selected + 1;
@@ -321,13 +322,15 @@ function countFrame() {
     viewer.updateTimes.shift();
 }
 
-/// The frames' drawing, in the order they arrived: a preview decodes while
-/// the next request is in flight; an exact frame is drawn before its
-/// request ends.
+/// The frames' drawing, in the order they arrived: a frame is decoded and
+/// drawn while the next request is in flight, at most one behind.
 let drawing = Promise.resolve();
 
+/// The drawing starts in a task of its own, after the next request is sent.
+const nextTask = () => new Promise((resolve) => setTimeout(resolve));
+
 function present(f, count) {
-  drawing = drawing.then(() => applyFrame(f, count)).catch(onError);
+  drawing = drawing.then(nextTask).then(() => applyFrame(f, count)).catch(onError);
   return drawing;
 }
 
@@ -341,7 +344,7 @@ async function applyFrame(f, count) {
                  (h.format === 'rgb8-delta' && h.base !== viewer.seq))) {
     // Out of step with the server: take the whole image, and a full
     // frame next time.
-    viewer.seq = 0;
+    viewer.seq = viewer.haveSeq = 0;
     enqueue(() => withSession(async () =>
       present(parseFrame(await api('frame', {session: viewer.session}, true)), false)));
     return;
@@ -379,8 +382,8 @@ async function sendUpdate(p) {
     body.values = p.values;
   if (p.reshade)
     body.reshade = true;
-  if (viewer.seq)
-    body.have = viewer.seq;
+  if (viewer.haveSeq)
+    body.have = viewer.haveSeq;
   if (p.preview) {
     body.preview = true;
     body.quality = viewer.quality.level.quality;
@@ -393,9 +396,11 @@ async function sendUpdate(p) {
   const sentAt = performance.now() - fetchMs;
   const f = parseFrame(buf);
   const h = f.header;
+  if (h.seq)
+    viewer.haveSeq = h.seq;
   await drawing;  // at most one frame drawing behind the requests
   const t1 = performance.now();
-  const drawn = present(f, true).then(() => {
+  present(f, true).then(() => {
     const drawMs = performance.now() - t1;
     viewer.timing = {fetchMs, drawMs};
     if (!h.count)
@@ -412,8 +417,6 @@ async function sendUpdate(p) {
     if (viewer.history.length > 1000)
       viewer.history.shift();
   });
-  if (!h.preview)
-    await drawn;
   onHeader(h, fetchMs);
 }
 
@@ -736,7 +739,7 @@ $('reset').addEventListener('click', () => {
   enqueue(() => withSession(async () => {
     const t0 = performance.now();
     const f = parseFrame(await api('reset', {session: viewer.session,
-                                             have: viewer.seq || undefined}, true));
+                                             have: viewer.haveSeq || undefined}, true));
     await present(f, true);
     activeParam = null;
     onHeader(f.header, performance.now() - t0);
