@@ -7,7 +7,7 @@ const test = require('node:test');
 const assert = require('node:assert/strict');
 const fs = require('node:fs');
 const path = require('node:path');
-const { startServer, post, parseFrame, rawRequest, get, tempDir } = require('./lib.js');
+const { startServer, post, frameModule, rawRequest, get, tempDir } = require('./lib.js');
 
 const SOURCE_DIR = process.env.SHADERJIT_SOURCE_DIR;
 
@@ -36,9 +36,10 @@ function makeSceneFolder() {
   return { dir, outside };
 }
 
-let server, folder, session;
+let server, folder, session, parseFrame;
 
 test.before(async () => {
+  ({ parseFrame } = await frameModule());
   folder = makeSceneFolder();
   server = await startServer([path.join(folder.dir, 'scene.json'), '--max-sessions', '3']);
   const r = await post(server, '/api/session', {});
@@ -65,7 +66,8 @@ async function assertAlive() {
 
 test('serves the embedded page and nothing else', async () => {
   for (const [target, type] of [['/', 'text/html'], ['/index.html', 'text/html'],
-                                ['/app.js', 'text/javascript'], ['/style.css', 'text/css']]) {
+                                ['/app.js', 'text/javascript'], ['/frame.mjs', 'text/javascript'],
+                                ['/style.css', 'text/css']]) {
     const r = await get(server.port, target);
     assert.equal(r.status, 200, target);
     assert.match(r.head, new RegExp('Content-Type: ' + type), target);
@@ -216,6 +218,81 @@ test('refuses unknown objects and parameters', async () => {
   assert.ok(f.header.count > 0 && f.header.count <= f.header.w * f.header.h);
   assert.equal(f.header.values[0], 0.25);
   await assertAlive();
+});
+
+test('previews: JPEGs that leave the exact frame alone, and their bad input', async () => {
+  const r0 = await post(server, '/api/select', { session, object: 'floor' });
+  assert.equal(r0.status, 200);
+  const update = async (body) => {
+    const r = await post(server, '/api/update', { session, ...body });
+    assert.equal(r.status, 200, JSON.stringify(body) + ': ' + r.buf);
+    return parseFrame(r.buf);
+  };
+  const exact = await update({ params: ['kd'], values: { kd: 0.3 } });
+  assert.equal(exact.header.format, 'rgb8-object');
+  assert.equal(exact.header.preview, false);
+  for (const [quality, scale] of [[30, 1], [90, 2]]) {
+    const p = await update({ values: { kd: 0.4 + quality / 1000 }, preview: true, quality, scale,
+                             have: exact.header.seq });
+    const h = p.header;
+    assert.equal(h.format, 'jpeg');
+    assert.equal(h.preview, true);
+    assert.equal(h.quality, quality);
+    assert.equal(h.scale, scale);
+    assert.deepEqual([p.pixels[0], p.pixels[1]], [0xFF, 0xD8]);
+    assert.ok(h.w > 0 && h.h > 0 && h.count > 0 && h.seq === undefined, JSON.stringify(h));
+  }
+  // No values after previews: the exact pixels, a delta on the last exact
+  // frame (the previews did not replace it).
+  const after = await update({ have: exact.header.seq });
+  assert.match(after.header.format, /^rgb8-(object|delta)$/);
+  if (after.header.format === 'rgb8-delta')
+    assert.equal(after.header.base, exact.header.seq);
+  assert.equal(after.header.values[6], 0.49);
+  // Then nothing more to send.
+  const idle = await update({ have: after.header.seq });
+  assert.equal(idle.header.count, 0);
+  assert.equal(idle.header.w, 0);
+
+  for (const body of [{ preview: 'yes' }, { preview: 1 }, { preview: null },
+                      { preview: true, quality: 29 }, { preview: true, quality: 91 },
+                      { preview: true, quality: 50.5 }, { preview: true, quality: '50' },
+                      { preview: true, scale: 0 }, { preview: true, scale: 3 },
+                      { preview: true, scale: 1.5 }, { preview: true, scale: [2] }]) {
+    const r = await post(server, '/api/update', { session, values: { kd: 0.5 }, ...body });
+    assert.equal(r.status, 400, JSON.stringify(body) + ': ' + r.buf);
+    assert.match(r.json.error, /preview|quality|scale/, JSON.stringify(body));
+  }
+  const st = (await post(server, '/api/state', { session })).json;
+  assert.deepEqual(st.previewQuality, [30, 90]);
+  assert.equal(st.previewMaxScale, 2);
+  await assertAlive();
+});
+
+test('the page picks the preview look by its cost', async () => {
+  const { PreviewQuality } = await frameModule();
+  const q = new PreviewQuality([30, 90], 2);
+  assert.deepEqual(q.level, { scale: 1, quality: 90 });
+  // Expensive: the transfer alone takes the period. Down to the floor.
+  for (let k = 0; k < 10; k++)
+    q.record({ fetchMs: 80, encodeMs: 5, transferMs: 50, drawMs: 10 });
+  assert.deepEqual(q.level, { scale: 2, quality: 50 });
+  // Cheap: back up to the top, a step at a time, once the costs of the
+  // steps tried while it was expensive are forgotten.
+  let k = 0;
+  for (; k < 100 && !(q.level.quality === 90 && q.level.scale === 1); k++)
+    q.record({ fetchMs: 15, encodeMs: 1, transferMs: 1, drawMs: 2 });
+  assert.deepEqual(q.level, { scale: 1, quality: 90 });
+  assert.ok(k >= q.ladder.length - 1 && k <= q.forgetAfter + q.ladder.length, String(k));
+  // A step that cost too much is not tried again at once.
+  const r = new PreviewQuality([30, 90], 2);
+  r.record({ fetchMs: 60, encodeMs: 10, transferMs: 5, drawMs: 20 }); // 35 ms > 25: down
+  const low = r.level;
+  r.record({ fetchMs: 40, encodeMs: 2, transferMs: 1, drawMs: 2 });   // 5 ms: up?
+  assert.notDeepEqual(r.level, { scale: 1, quality: 90 });
+  assert.ok(r.ladder.indexOf(r.level) >= r.ladder.indexOf(low));
+  // Without half resolution (a server that has none), full resolution only.
+  assert.ok(new PreviewQuality([30, 90], 1).ladder.every((l) => l.scale === 1));
 });
 
 test('serves concurrent clients without crashing or deadlocking', async () => {
