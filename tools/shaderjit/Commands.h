@@ -72,6 +72,7 @@ struct ServeOptions {
   int Width = 0, Height = 0; ///< 0: the scene camera's
   std::string ShadersDir; ///< shader files the page may open
   int MaxSessions = 4;
+  bool Reassociate = false;
 };
 int runServe(const ServeOptions &O);
 

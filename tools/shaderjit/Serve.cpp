@@ -54,8 +54,10 @@ int runServe(const ServeOptions &O) {
                           : fs::path(O.ScenePath).filename().string();
 
   std::signal(SIGPIPE, SIG_IGN);
+  KernelConfig Kernel;
+  Kernel.Reassociate = O.Reassociate;
   viewer::Viewer V(Sc.take(), Shading.take(), SceneName, Folder, W, H,
-                   size_t(std::max(1, O.MaxSessions)));
+                   size_t(std::max(1, O.MaxSessions)), Kernel);
   httplib::Server Svr;
   bool Loopback = viewer::isLoopbackHost(O.Host) || O.Host == "::1";
   V.install(Svr, Loopback);

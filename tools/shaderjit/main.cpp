@@ -160,6 +160,8 @@ int main(int Argc, char **Argv) {
                     "goes first")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  Serve->add_flag("--reassociate", SV.Reassociate,
+                  "Specialize with reassociation (smaller caches, not exact)");
 
   try {
     App.parse(Argc, Argv);

@@ -64,12 +64,14 @@ bool isLoopbackHost(const std::string &Host) {
 
 Viewer::Viewer(Scene Sc, std::vector<ObjectShading> Shading,
                std::string SceneName, const std::string &ShaderFolder,
-               int Width, int Height, size_t MaxSessions)
+               int Width, int Height, size_t MaxSessions,
+               KernelConfig Kernel)
     : Sc(std::move(Sc)), Shading(std::move(Shading)),
       SceneName(std::move(SceneName)), Catalog(ShaderFolder), DefaultW(Width),
       DefaultH(Height), MaxSessions(MaxSessions) {
   for (const SceneObject &O : this->Sc.Objects)
     SceneLabels.push_back(sceneRef(O.Shader));
+  this->Kernel = Kernel;
   SRGBEncoder::get(); // builds the table now rather than in the first frame
 }
 
@@ -135,7 +137,9 @@ void Viewer::rebuild(ViewerSession &V, GBuffer G,
                      const std::vector<std::vector<double>> &Current,
                      std::vector<ShaderRef> Labels, int Select,
                      const std::vector<std::string> &Params) {
-  auto S = std::make_unique<Session>(E, std::move(G), Init);
+  SessionOptions Options;
+  Options.Kernel = Kernel;
+  auto S = std::make_unique<Session>(E, std::move(G), Init, Options);
   Status St = S->renderAll();
   if (!St)
     raise(500, "cannot shade the scene", diagnosticLines(St.diagnostics()));
@@ -273,6 +277,23 @@ json Viewer::state(const ViewerSession &V) const {
           {"previewMaxScale", PreviewMaxScale}};
 }
 
+/// Which kernel shaded a frame, as the page names it.
+const char *sourceId(FrameSource S) {
+  switch (S) {
+  case FrameSource::Original:
+    return "original";
+  case FrameSource::Loader:
+    return "loader";
+  case FrameSource::Reader:
+    return "reader";
+  case FrameSource::Measuring:
+    return "measuring";
+  case FrameSource::OriginalFaster:
+    return "original-faster";
+  }
+  return "original";
+}
+
 json Viewer::frameHeader(const ViewerSession &V) const {
   const FrameStats &F = V.S->lastFrame();
   double ShadeMs = F.ShadeSeconds * 1e3;
@@ -283,13 +304,17 @@ json Viewer::frameHeader(const ViewerSession &V) const {
             {"params", V.S->selectedParams()},
             {"compiling", compiling(V)},
             {"specialized", F.Specialized},
+            {"source", sourceId(F.Source)},
+            {"readerMs", F.ReaderSeconds * 1e3},
+            {"measuredOriginalMs", F.OriginalSeconds * 1e3},
             {"frameParams", V.FrameParams},
             {"ranLoader", F.RanLoader},
             {"loaderMs", F.LoaderSeconds * 1e3},
             {"shadeMs", ShadeMs},
             {"originalMs", V.OriginalMs},
-            {"ratio", F.Specialized && ShadeMs > 0 ? json(V.OriginalMs / ShadeMs)
-                                                   : json(nullptr)},
+            {"ratio", F.Source == FrameSource::Reader && ShadeMs > 0
+                          ? json(V.OriginalMs / ShadeMs)
+                          : json(nullptr)},
             {"bytesPerPixel", F.BytesPerPixel},
             {"pixels", F.Pixels},
             {"update", V.Updates}};

@@ -100,9 +100,10 @@ struct ViewerSession {
 
 class Viewer {
 public:
+  /// Sessions compile with Kernel (exact by default; --reassociate).
   Viewer(Scene Sc, std::vector<ObjectShading> Shading, std::string SceneName,
          const std::string &ShaderFolder, int Width, int Height,
-         size_t MaxSessions);
+         size_t MaxSessions, KernelConfig Kernel = {});
 
   /// Installs the routes and limits on Svr.
   void install(httplib::Server &Svr, bool LoopbackOnly);
@@ -116,6 +117,7 @@ private:
   int DefaultW, DefaultH;
   size_t MaxSessions;
   Engine E; ///< declared before the sessions, so it outlives them
+  KernelConfig Kernel;
 
   std::mutex TableMutex;
   std::map<std::string, std::pair<uint64_t, std::shared_ptr<ViewerSession>>>

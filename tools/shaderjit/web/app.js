@@ -459,9 +459,16 @@ function renderStats(h, tripMs) {
   const src = $('st-source');
   src.classList.toggle('reader', h.specialized);
   src.classList.toggle('compiling', !h.specialized && h.compiling);
-  src.textContent = h.specialized
-    ? 'cache reader' + (h.unspecializedReason ? ' (= the unspecialized shader: ' +
-                                                h.unspecializedReason + ')' : '')
+  const timed = h.readerMs > 0 && h.measuredOriginalMs > 0
+    ? ' (reader ' + fmt(h.readerMs) + ', original ' + fmt(h.measuredOriginalMs) + ')' : '';
+  src.textContent =
+    h.source === 'loader' ? 'cache loader (the first frame of the set)'
+    : h.source === 'reader'
+      ? 'cache reader' + (h.unspecializedReason ? ' (= the unspecialized shader: ' +
+                                                  h.unspecializedReason + ')' : '')
+    : h.source === 'measuring' ? 'unspecialized shader, timed against the reader'
+    : h.source === 'original-faster'
+      ? 'unspecialized shader: faster than the reader on this object' + timed
     : h.compiling ? 'unspecialized shader (compiling the specialization...)'
                   : 'unspecialized shader';
   $('st-params').textContent = h.params.length ? h.params.join(', ') : '-';
