@@ -269,6 +269,33 @@ test('previews: JPEGs that leave the exact frame alone, and their bad input', as
   await assertAlive();
 });
 
+test('frames name the kernel that shaded them', async () => {
+  assert.equal((await post(server, '/api/select', { session, object: 'ball' })).status, 200);
+  const update = async (body) => {
+    const r = await post(server, '/api/update', { session, ...body });
+    assert.equal(r.status, 200, r.buf);
+    return parseFrame(r.buf).header;
+  };
+  // Until the compile is done, the unspecialized shader; then the loader.
+  let h = await update({ params: ['red'], values: { red: 0.3 } });
+  for (let k = 0; h.source === 'original' && k < 200; ++k) {
+    await new Promise((done) => setTimeout(done, 50));
+    h = await update({ values: { red: 0.3 + k / 1000 } });
+  }
+  assert.equal(h.source, 'loader', JSON.stringify(h));
+  assert.equal(h.specialized, true);
+  // The reader and the original take turns, then the faster shades.
+  const seen = [];
+  for (let k = 0; k < 6; ++k)
+    seen.push((await update({ values: { red: 0.5 + k / 100 } })).source);
+  assert.deepEqual(seen.slice(0, 4), ['reader', 'measuring', 'reader', 'measuring']);
+  assert.ok(['reader', 'original-faster'].includes(seen[4]), seen.join());
+  assert.equal(seen[5], seen[4]);
+  h = await update({ values: { red: 0.7 } });
+  assert.ok(h.readerMs > 0 && h.measuredOriginalMs > 0, JSON.stringify(h));
+  assert.equal(h.source, h.measuredOriginalMs < h.readerMs ? 'original-faster' : 'reader');
+});
+
 test('the page picks the preview look by its cost', async () => {
   const { PreviewQuality } = await frameModule();
   const q = new PreviewQuality([30, 90], 2);
