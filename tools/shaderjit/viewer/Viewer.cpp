@@ -238,8 +238,8 @@ json Viewer::describeObject(const ViewerSession &V, size_t K) const {
     Params.push_back({{"name", P.Name},
                       {"type", Int ? "int" : "double"},
                       {"default", P.Default},
-                      {"min", P.HasRange ? P.Min : P.Default - 1},
-                      {"max", P.HasRange ? P.Max : P.Default + 1},
+                      {"min", P.lowest()},
+                      {"max", P.highest()},
                       {"hasRange", P.HasRange}});
   }
   return {{"index", K},
