@@ -14,11 +14,15 @@ find_package(Clang REQUIRED CONFIG NO_DEFAULT_PATH
 set(SHADERJIT_CLANG_RESOURCE_DIR
   ${SHADERJIT_LLVM_ROOT}/lib/clang/${LLVM_VERSION_MAJOR})
 
-add_library(shaderjit_llvm INTERFACE)
-target_include_directories(shaderjit_llvm SYSTEM INTERFACE
+# The headers alone serve code loaded into a process that has LLVM already
+# (the opt plugin).
+add_library(shaderjit_llvm_headers INTERFACE)
+target_include_directories(shaderjit_llvm_headers SYSTEM INTERFACE
   ${LLVM_INCLUDE_DIRS} ${CLANG_INCLUDE_DIRS})
-target_compile_definitions(shaderjit_llvm INTERFACE ${LLVM_DEFINITIONS})
-target_link_libraries(shaderjit_llvm INTERFACE clang-cpp LLVM)
+target_compile_definitions(shaderjit_llvm_headers INTERFACE ${LLVM_DEFINITIONS})
+add_library(shaderjit_llvm INTERFACE)
+target_link_libraries(shaderjit_llvm INTERFACE shaderjit_llvm_headers
+  clang-cpp LLVM)
 
 find_package(embree 3 REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)

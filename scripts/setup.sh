@@ -4,7 +4,7 @@ set -euo pipefail
 
 PACKAGES=(
   cmake ninja-build g++ pkg-config
-  llvm-19-dev clang-19 libclang-19-dev libclang-cpp19-dev
+  llvm-19-dev llvm-19-tools clang-19 libclang-19-dev libclang-cpp19-dev
   libembree-dev libtbb-dev
   libopenimageio-dev
   googletest libgtest-dev

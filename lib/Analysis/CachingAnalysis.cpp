@@ -85,8 +85,8 @@ bool isCacheableType(const Type *T) {
 
 class Classifier {
 public:
-  Classifier(Function &F, const DependenceInfo &Deps,
-             const DependenceInfo &Varying, const DominatorTree &DT,
+  Classifier(Function &F, const ParamDependence &Deps,
+             const ParamDependence &Varying, const DominatorTree &DT,
              const LoopInfo &LI, CachingInfo &Out,
              DenseSet<const Instruction *> &Live,
              SetVector<Instruction *> &Cache,
@@ -130,7 +130,7 @@ private:
   void operand(Instruction *X);
 
   Function &F;
-  const DependenceInfo &Deps, &Varying;
+  const ParamDependence &Deps, &Varying;
   const DominatorTree &DT;
   const LoopInfo &LI;
   DenseSet<const Instruction *> &Live;
@@ -426,10 +426,12 @@ StringRef CachingInfo::rematerializeReason(const Instruction *I) const {
   return It == Rematerialized.end() ? StringRef() : StringRef(It->second);
 }
 
-bool CachingInfo::invalidate(Function &, const PreservedAnalyses &PA,
-                             FunctionAnalysisManager::Invalidator &) {
+bool CachingInfo::invalidate(Function &F, const PreservedAnalyses &PA,
+                             FunctionAnalysisManager::Invalidator &Inv) {
   auto PAC = PA.getChecker<CachingAnalysis>();
-  return !PAC.preserved() && !PAC.preservedSet<AllAnalysesOn<Function>>();
+  return (!PAC.preserved() && !PAC.preservedSet<AllAnalysesOn<Function>>()) ||
+         Inv.invalidate<DependenceAnalysis>(F, PA) ||
+         Inv.invalidate<VaryingAnalysis>(F, PA);
 }
 
 void CachingInfo::print(raw_ostream &OS, const Function &F) const {

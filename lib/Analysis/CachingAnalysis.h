@@ -74,18 +74,20 @@ public:
     return ReturnParts;
   }
 
-  const DependenceInfo &dependence() const { return *Deps; }
-  const DependenceInfo &varying() const { return *Varying; }
+  const ParamDependence &dependence() const { return *Deps; }
+  const ParamDependence &varying() const { return *Varying; }
 
   void print(llvm::raw_ostream &OS, const llvm::Function &F) const;
 
-  bool invalidate(llvm::Function &, const llvm::PreservedAnalyses &PA,
-                  llvm::FunctionAnalysisManager::Invalidator &);
+  /// Invalid with its own analysis, and with the dependence results it
+  /// points to.
+  bool invalidate(llvm::Function &F, const llvm::PreservedAnalyses &PA,
+                  llvm::FunctionAnalysisManager::Invalidator &Inv);
 
 private:
   friend class CachingAnalysis;
-  const DependenceInfo *Deps = nullptr;
-  const DependenceInfo *Varying = nullptr;
+  const ParamDependence *Deps = nullptr;
+  const ParamDependence *Varying = nullptr;
   llvm::DenseSet<const llvm::Instruction *> Live;
   llvm::SetVector<llvm::Instruction *> CacheValues;
   struct Speculation {

@@ -29,6 +29,8 @@ using namespace llvm;
 
 namespace shaderjit {
 
+AnalysisKey ControlRegionsAnalysis::Key;
+
 ControlRegions::ControlRegions(const Function &F, const PostDominatorTree &PDT,
                                const LoopInfo &LI) {
   for (const BasicBlock &BB : F) {
@@ -133,6 +135,20 @@ ControlRegions::joinsOf(const BasicBlock *BB) const {
   auto It = Joins.find(BB);
   return It == Joins.end() ? ArrayRef<const BasicBlock *>()
                            : ArrayRef<const BasicBlock *>(It->second);
+}
+
+bool ControlRegions::invalidate(Function &, const PreservedAnalyses &PA,
+                                FunctionAnalysisManager::Invalidator &) {
+  // Regions are blocks and edges: they stay valid while the CFG does.
+  auto PAC = PA.getChecker<ControlRegionsAnalysis>();
+  return !PAC.preserved() && !PAC.preservedSet<AllAnalysesOn<Function>>() &&
+         !PAC.preservedSet<CFGAnalyses>();
+}
+
+ControlRegions ControlRegionsAnalysis::run(Function &F,
+                                           FunctionAnalysisManager &FAM) {
+  return ControlRegions(F, FAM.getResult<PostDominatorTreeAnalysis>(F),
+                        FAM.getResult<LoopAnalysis>(F));
 }
 
 } // namespace shaderjit

@@ -16,6 +16,7 @@
 #include "llvm/ADT/DenseMap.h"
 #include "llvm/ADT/SmallPtrSet.h"
 #include "llvm/ADT/SmallVector.h"
+#include "llvm/IR/PassManager.h"
 
 namespace llvm {
 class BasicBlock;
@@ -59,11 +60,25 @@ public:
   llvm::ArrayRef<const llvm::BasicBlock *>
   joinsOf(const llvm::BasicBlock *BB) const;
 
+  bool invalidate(llvm::Function &, const llvm::PreservedAnalyses &PA,
+                  llvm::FunctionAnalysisManager::Invalidator &);
+
 private:
   llvm::DenseMap<const llvm::BasicBlock *, BranchRegion> Regions;
   llvm::DenseMap<const llvm::BasicBlock *,
                  llvm::SmallVector<const llvm::BasicBlock *, 4>>
       Controllers, Joins;
+};
+
+/// One ControlRegions per function, shared by the dependence analyses.
+class ControlRegionsAnalysis
+    : public llvm::AnalysisInfoMixin<ControlRegionsAnalysis> {
+  friend llvm::AnalysisInfoMixin<ControlRegionsAnalysis>;
+  static llvm::AnalysisKey Key;
+
+public:
+  using Result = ControlRegions;
+  Result run(llvm::Function &F, llvm::FunctionAnalysisManager &FAM);
 };
 
 } // namespace shaderjit

@@ -30,7 +30,6 @@
 #include "Frontend/ShadeABI.h"
 
 #include "llvm/Analysis/LoopInfo.h"
-#include "llvm/Analysis/PostDominators.h"
 #include "llvm/Analysis/ValueTracking.h"
 #include "llvm/IR/CFG.h"
 #include "llvm/IR/Constants.h"
@@ -82,13 +81,14 @@ bool reachesHeaderAvoiding(const BasicBlock *B, const BasicBlock *X,
 
 } // namespace
 
-DependenceInfo computeDependence(Function &F,
-                                 function_ref<bool(const Argument &)> IsSeed,
-                                 const PostDominatorTree &PDT,
-                                 const LoopInfo &LI) {
-  DependenceInfo DI;
-  DI.Regions = std::make_shared<ControlRegions>(F, PDT, LI);
-  const ControlRegions &CR = *DI.Regions;
+ParamDependence
+ParamDependence::compute(Function &F,
+                         function_ref<bool(const Argument &)> IsSeed,
+                         const ControlRegions &CR, const LoopInfo &LI,
+                         AnalysisKey *Key) {
+  ParamDependence DI;
+  DI.Key = Key;
+  DI.Regions = &CR;
   for (Argument &A : F.args())
     if (IsSeed(A))
       DI.Dependent.insert(&A);
@@ -176,13 +176,15 @@ DependenceInfo computeDependence(Function &F,
   return DI;
 }
 
-bool DependenceInfo::invalidate(Function &, const PreservedAnalyses &PA,
-                                FunctionAnalysisManager::Invalidator &) {
-  auto PAC = PA.getChecker<DependenceAnalysis>();
-  return !PAC.preserved() && !PAC.preservedSet<AllAnalysesOn<Function>>();
+bool ParamDependence::invalidate(Function &F, const PreservedAnalyses &PA,
+                                 FunctionAnalysisManager::Invalidator &Inv) {
+  auto PAC = PA.getChecker(Key);
+  return (!PAC.preserved() && !PAC.preservedSet<AllAnalysesOn<Function>>()) ||
+         Inv.invalidate<LoopAnalysis>(F, PA) ||
+         Inv.invalidate<ControlRegionsAnalysis>(F, PA);
 }
 
-void DependenceInfo::print(raw_ostream &OS, const Function &F) const {
+void ParamDependence::print(raw_ostream &OS, const Function &F) const {
   OS << "Dependence for function '" << F.getName() << "' on {";
   bool First = true;
   for (const Argument &A : F.args())
@@ -191,6 +193,13 @@ void DependenceInfo::print(raw_ostream &OS, const Function &F) const {
       First = false;
     }
   OS << "}:\n";
+  // By header, in block order: the set's order is not stable.
+  OS << "divergent loops:";
+  for (const BasicBlock &BB : F)
+    if (llvm::any_of(DivergentLoops,
+                     [&](const Loop *L) { return L->getHeader() == &BB; }))
+      OS << " %" << BB.getName();
+  OS << (DivergentLoops.empty() ? " none\n" : "\n");
   for (const BasicBlock &BB : F) {
     OS << BB.getName() << (Controlled.contains(&BB) ? " (controlled)" : "")
        << ":\n";
@@ -202,11 +211,9 @@ void DependenceInfo::print(raw_ostream &OS, const Function &F) const {
   }
 }
 
-static DependenceInfo runFor(Function &F, FunctionAnalysisManager &FAM,
-                             bool IncludePixels) {
-  auto &PDT = FAM.getResult<PostDominatorTreeAnalysis>(F);
-  auto &LI = FAM.getResult<LoopAnalysis>(F);
-  return computeDependence(
+static ParamDependence runFor(Function &F, FunctionAnalysisManager &FAM,
+                              AnalysisKey *Key, bool IncludePixels) {
+  return ParamDependence::compute(
       F,
       [&](const Argument &A) {
         const AttributeList &AL = F.getAttributes();
@@ -214,16 +221,18 @@ static DependenceInfo runFor(Function &F, FunctionAnalysisManager &FAM,
                (IncludePixels &&
                 AL.hasParamAttr(A.getArgNo(), shadeabi::PixelAttr));
       },
-      PDT, LI);
+      FAM.getResult<ControlRegionsAnalysis>(F), FAM.getResult<LoopAnalysis>(F),
+      Key);
 }
 
-DependenceInfo DependenceAnalysis::run(Function &F,
-                                       FunctionAnalysisManager &FAM) {
-  return runFor(F, FAM, /*IncludePixels=*/false);
+ParamDependence DependenceAnalysis::run(Function &F,
+                                        FunctionAnalysisManager &FAM) {
+  return runFor(F, FAM, ID(), /*IncludePixels=*/false);
 }
 
-DependenceInfo VaryingAnalysis::run(Function &F, FunctionAnalysisManager &FAM) {
-  return runFor(F, FAM, /*IncludePixels=*/true);
+ParamDependence VaryingAnalysis::run(Function &F,
+                                     FunctionAnalysisManager &FAM) {
+  return runFor(F, FAM, ID(), /*IncludePixels=*/true);
 }
 
 PreservedAnalyses

@@ -19,8 +19,6 @@
 #include "llvm/IR/Instruction.h"
 #include "llvm/IR/PassManager.h"
 
-#include <memory>
-
 namespace llvm {
 class Argument;
 class Loop;
@@ -30,8 +28,19 @@ class raw_ostream;
 
 namespace shaderjit {
 
-class DependenceInfo {
+/// The values, blocks and loops that may depend on a set of seed arguments.
+/// (Not llvm::DependenceInfo, the memory dependence analysis.)
+class ParamDependence {
 public:
+  /// The fixed point of section 3.1 for an arbitrary seed predicate. Key
+  /// names the analysis whose result this is: the one it is invalidated
+  /// with.
+  static ParamDependence
+  compute(llvm::Function &F,
+          llvm::function_ref<bool(const llvm::Argument &)> IsSeed,
+          const ControlRegions &Regions, const llvm::LoopInfo &LI,
+          llvm::AnalysisKey *Key);
+
   /// True for a seed argument or an instruction that may depend on one.
   bool isDependent(const llvm::Value *V) const {
     return Dependent.contains(V);
@@ -49,27 +58,18 @@ public:
 
   void print(llvm::raw_ostream &OS, const llvm::Function &F) const;
 
-  bool invalidate(llvm::Function &, const llvm::PreservedAnalyses &PA,
-                  llvm::FunctionAnalysisManager::Invalidator &);
+  /// Invalid with its own analysis, and with the loops and regions it
+  /// points into.
+  bool invalidate(llvm::Function &F, const llvm::PreservedAnalyses &PA,
+                  llvm::FunctionAnalysisManager::Invalidator &Inv);
 
 private:
-  friend DependenceInfo
-  computeDependence(llvm::Function &F,
-                    llvm::function_ref<bool(const llvm::Argument &)> IsSeed,
-                    const llvm::PostDominatorTree &PDT,
-                    const llvm::LoopInfo &LI);
-
+  llvm::AnalysisKey *Key = nullptr;
   llvm::DenseSet<const llvm::Value *> Dependent;
   llvm::DenseSet<const llvm::BasicBlock *> Controlled;
   llvm::SmallPtrSet<const llvm::Loop *, 4> DivergentLoops;
-  std::shared_ptr<ControlRegions> Regions;
+  const ControlRegions *Regions = nullptr;
 };
-
-/// The fixed point of section 3.1 for an arbitrary seed predicate.
-DependenceInfo
-computeDependence(llvm::Function &F,
-                  llvm::function_ref<bool(const llvm::Argument &)> IsSeed,
-                  const llvm::PostDominatorTree &PDT, const llvm::LoopInfo &LI);
 
 /// Dependence on the parameter set P (arguments marked "shaderjit.dependent").
 class DependenceAnalysis : public llvm::AnalysisInfoMixin<DependenceAnalysis> {
@@ -77,7 +77,7 @@ class DependenceAnalysis : public llvm::AnalysisInfoMixin<DependenceAnalysis> {
   static llvm::AnalysisKey Key;
 
 public:
-  using Result = DependenceInfo;
+  using Result = ParamDependence;
   Result run(llvm::Function &F, llvm::FunctionAnalysisManager &FAM);
 };
 
@@ -87,7 +87,7 @@ class VaryingAnalysis : public llvm::AnalysisInfoMixin<VaryingAnalysis> {
   static llvm::AnalysisKey Key;
 
 public:
-  using Result = DependenceInfo;
+  using Result = ParamDependence;
   Result run(llvm::Function &F, llvm::FunctionAnalysisManager &FAM);
 };
 

@@ -294,7 +294,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
     raw_string_ostream OS(Info.Classification);
     CI.print(OS, *F);
   }
-  const DependenceInfo &Deps = AM.FAM.getResult<DependenceAnalysis>(*F);
+  const ParamDependence &Deps = AM.FAM.getResult<DependenceAnalysis>(*F);
   std::set<std::pair<unsigned, unsigned>> Marks;
   for (Instruction &I : instructions(*F))
     if (Deps.isDependent(&I) && !isa<PHINode>(I) && !I.isTerminator())

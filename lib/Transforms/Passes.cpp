@@ -14,6 +14,7 @@ namespace shaderjit {
 
 void registerShaderjitPasses(PassBuilder &PB) {
   PB.registerAnalysisRegistrationCallback([](FunctionAnalysisManager &FAM) {
+    FAM.registerPass([] { return ControlRegionsAnalysis(); });
     FAM.registerPass([] { return DependenceAnalysis(); });
     FAM.registerPass([] { return VaryingAnalysis(); });
     FAM.registerPass([] { return CachingAnalysis(); });
@@ -29,8 +30,13 @@ void registerShaderjitPasses(PassBuilder &PB) {
           FPM.addPass(CachingAnalysisPrinterPass(outs()));
           return true;
         }
+        return false;
+      });
+  PB.registerPipelineParsingCallback(
+      [](StringRef Name, ModulePassManager &MPM,
+         ArrayRef<PassBuilder::PipelineElement>) {
         if (Name == "shaderjit-split") {
-          FPM.addPass(SplitShaderPass());
+          MPM.addPass(SplitShaderPass());
           return true;
         }
         return false;

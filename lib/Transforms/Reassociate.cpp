@@ -72,7 +72,7 @@ struct Tree {
 /// Steps 1 and 2 below N; returns N's independent leaves, or -1 when N
 /// has a dependent one.
 int collect(Instruction *N, function_ref<bool(Value *)> IsDependent,
-            const DependenceInfo &Varying, Tree &T) {
+            const ParamDependence &Varying, Tree &T) {
   int Indep = 0;
   for (Value *Op : N->operands()) {
     int Sub;
@@ -110,8 +110,8 @@ namespace {
 
 /// Steps 1-3 on F.
 bool regroup(Function &F, FunctionAnalysisManager &FAM) {
-  const DependenceInfo &Deps = FAM.getResult<DependenceAnalysis>(F);
-  const DependenceInfo &Varying = FAM.getResult<VaryingAnalysis>(F);
+  const ParamDependence &Deps = FAM.getResult<DependenceAnalysis>(F);
+  const ParamDependence &Varying = FAM.getResult<VaryingAnalysis>(F);
   SmallVector<Instruction *, 16> Roots;
   for (Instruction &I : instructions(F))
     if (isRoot(&I) && Deps.isDependent(&I))

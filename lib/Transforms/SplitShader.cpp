@@ -284,7 +284,7 @@ void returnDependentChannels(const CachingInfo &CI, Clone &C) {
 Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
                                  const CacheLayout &Layout,
                                  const Twine &Name) {
-  const DependenceInfo &Deps = CI.dependence();
+  const ParamDependence &Deps = CI.dependence();
   Clone C;
   cloneWithPlanes(F, Name, C);
   CloneGuard Guard{C.NF};
@@ -398,20 +398,34 @@ double estimateCost(Function &F) {
   return Cost;
 }
 
-PreservedAnalyses SplitShaderPass::run(Function &F,
-                                       FunctionAnalysisManager &FAM) {
-  bool HasSeed = false;
-  for (Argument &A : F.args())
-    HasSeed |= F.getAttributes().hasParamAttr(A.getArgNo(),
-                                              shadeabi::DependentAttr);
-  if (!HasSeed)
+PreservedAnalyses SplitShaderPass::run(Module &M, ModuleAnalysisManager &MAM) {
+  auto &FAM = MAM.getResult<FunctionAnalysisManagerModuleProxy>(M).getManager();
+  // The shade functions first: splitting adds functions to M.
+  SmallVector<Function *, 4> Shaders;
+  for (Function &F : M)
+    if (llvm::any_of(F.args(), [&](const Argument &A) {
+          return F.getAttributes().hasParamAttr(A.getArgNo(),
+                                                shadeabi::DependentAttr);
+        }))
+      Shaders.push_back(&F);
+  bool Changed = false;
+  for (Function *F : Shaders) {
+    Expected<SplitResult> R = splitShader(*F, FAM, F->getName() + ".loader",
+                                          F->getName() + ".reader");
+    if (!R) {
+      errs() << "shaderjit-split: " << F->getName() << ": "
+             << toString(R.takeError()) << "\n";
+      continue;
+    }
+    Changed = true;
+  }
+  if (!Changed)
     return PreservedAnalyses::all();
-  Expected<SplitResult> R =
-      splitShader(F, FAM, F.getName() + ".loader", F.getName() + ".reader");
-  if (!R)
-    errs() << "shaderjit-split: " << F.getName() << ": "
-           << toString(R.takeError()) << "\n";
-  return PreservedAnalyses::all();
+  // The shaders themselves are untouched; the module has new functions.
+  PreservedAnalyses PA;
+  PA.preserveSet<AllAnalysesOn<Function>>();
+  PA.preserve<FunctionAnalysisManagerModuleProxy>();
+  return PA;
 }
 
 } // namespace shaderjit

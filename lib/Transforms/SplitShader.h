@@ -37,11 +37,11 @@ llvm::Expected<SplitResult> splitShader(llvm::Function &F,
 double estimateCost(llvm::Function &F);
 
 /// `shaderjit-split`: adds `<F>.loader` and `<F>.reader` for every function
-/// with a "shaderjit.dependent" argument.
+/// with a "shaderjit.dependent" argument. A module pass: it adds functions.
 class SplitShaderPass : public llvm::PassInfoMixin<SplitShaderPass> {
 public:
-  llvm::PreservedAnalyses run(llvm::Function &F,
-                              llvm::FunctionAnalysisManager &FAM);
+  llvm::PreservedAnalyses run(llvm::Module &M,
+                              llvm::ModuleAnalysisManager &MAM);
 };
 
 } // namespace shaderjit

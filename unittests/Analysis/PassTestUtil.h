@@ -6,7 +6,8 @@
 /// runs shaderjit's analyses through a FunctionAnalysisManager set up as
 /// lib/Runtime/Specializer.cpp does (PassBuilder with
 /// registerShaderjitPasses, the four managers cross-registered). IR that
-/// several tests share lives in unittests/Inputs/ (testIR).
+/// a unit test shares with the lit suite is read from its file in test/
+/// (testIR).
 ///
 //===----------------------------------------------------------------------===//
 #ifndef SHADERJIT_UNITTESTS_PASSTESTUTIL_H
@@ -36,11 +37,10 @@
 namespace shaderjit {
 namespace unittest {
 
-/// The text of unittests/Inputs/Name. A missing file fails the test here and
-/// gives "", which then fails to provide @test.
+/// The text of test/Name, a lit test's IR. A missing file fails the test
+/// here and gives "", which then fails to provide @test.
 inline std::string testIR(const char *Name) {
-  std::string Path =
-      std::string(SHADERJIT_SOURCE_DIR "/unittests/Inputs/") + Name;
+  std::string Path = std::string(SHADERJIT_SOURCE_DIR "/test/") + Name;
   llvm::ErrorOr<std::unique_ptr<llvm::MemoryBuffer>> Buf =
       llvm::MemoryBuffer::getFile(Path);
   if (!Buf) {
@@ -128,17 +128,7 @@ protected:
         return &I;
     return nullptr;
   }
-  llvm::BasicBlock *block(llvm::StringRef Name) const {
-    if (llvm::BasicBlock *BB = findBlock(Name, F))
-      return BB;
-    llvm::report_fatal_error("test IR has no block %" + Name);
-  }
-  static llvm::BasicBlock *findBlock(llvm::StringRef Name, llvm::Function *Fn) {
-    for (llvm::BasicBlock &BB : *Fn)
-      if (BB.getName() == Name)
-        return &BB;
-    return nullptr;
-  }
+
   llvm::Argument *arg(llvm::StringRef Name) const {
     for (llvm::Argument &A : F->args())
       if (A.getName() == Name)
@@ -147,17 +137,10 @@ protected:
   }
 
   llvm::FunctionAnalysisManager &fam() { return AM->FAM; }
-  const DependenceInfo &deps() {
-    return fam().getResult<DependenceAnalysis>(*F);
-  }
-  const DependenceInfo &varying() {
-    return fam().getResult<VaryingAnalysis>(*F);
-  }
   const CachingInfo &caching() { return fam().getResult<CachingAnalysis>(*F); }
   CacheClass classOf(llvm::StringRef Name) {
     return caching().classify(inst(Name));
   }
-  bool isDep(llvm::StringRef Name) { return deps().isDependent(inst(Name)); }
 };
 
 } // namespace unittest

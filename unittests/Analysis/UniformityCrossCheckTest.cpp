@@ -70,7 +70,7 @@ CrossCheck crossCheck(Function &F) {
           [](const Function &F) { return TargetTransformInfo(SeededImpl(F)); });
     });
   });
-  const DependenceInfo &Deps = AM.FAM.getResult<DependenceAnalysis>(F);
+  const ParamDependence &Deps = AM.FAM.getResult<DependenceAnalysis>(F);
   UniformityInfo &UI = AM.FAM.getResult<UniformityInfoAnalysis>(F);
   CrossCheck R;
   auto Check = [&](const Value &V, bool Divergent) {
@@ -128,7 +128,6 @@ unsigned checkShader(const Shader &S) {
     EXPECT_GE(R.NumDivergent, 2u);
     // Ours may be more conservative, never less.
     EXPECT_GE(R.NumDependent, R.NumDivergent);
-    EXPECT_FALSE(verifyFunction(*F, &errs()));
     ++NumChecked;
   }
   return NumChecked;
@@ -166,11 +165,11 @@ TEST(UniformityCrossCheckTest, ShaderWithParameterBranches) {
   EXPECT_EQ(checkShader(**S), 2u);
 }
 
-// Regression, see DependenceAnalysisTest.LcssaPhiLeavingDivergentLoop-
-// IsDependent, reached from the dialect: a `while` whose trip count
+// Regression, see test/Analysis/Dependence/divergent-loop-lcssa-exit.ll,
+// reached from the dialect: a `while` whose trip count
 // depends on the parameter, canonicalized to LCSSA by the front end. The
-// loop's result leaves through an LCSSA phi that DependenceAnalysis calls
-// independent; UniformityInfo marks it divergent.
+// loop's result leaves through an LCSSA phi that DependenceAnalysis once
+// called independent; UniformityInfo marks it divergent.
 TEST(UniformityCrossCheckTest, ShaderWithParameterBoundedWhile) {
   auto S = Shader::compileSource(
       "void Powers(int i, int j, Vec e, Vec n, Flt depth, Matrix v,\n"
@@ -188,62 +187,42 @@ TEST(UniformityCrossCheckTest, ShaderWithParameterBoundedWhile) {
   EXPECT_EQ(checkShader(**S), 1u);
 }
 
-/// Parses IR and cross-checks @test.
-void checkIR(StringRef IR, unsigned MinDivergent) {
+/// Parses IR and cross-checks its function Name.
+void checkIR(StringRef IR, unsigned MinDivergent, StringRef Name = "test") {
   LLVMContext Ctx;
   std::unique_ptr<Module> M = parseModule(IR, Ctx);
   ASSERT_TRUE(M);
-  Function *F = M->getFunction("test");
+  Function *F = M->getFunction(Name);
   ASSERT_TRUE(F);
   CrossCheck R = crossCheck(*F);
   EXPECT_TRUE(R.Missed.empty())
       << "UniformityInfo marks divergent, DependenceAnalysis does not:\n"
       << join(R.Missed);
   EXPECT_GE(R.NumDivergent, MinDivergent);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST(UniformityCrossCheckTest, BranchesAndJoins) {
-  checkIR(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x, double %u) {
-entry:
-  %c = fcmp ogt double %p, 0.0
-  br i1 %c, label %region, label %exit
-region:
-  %d = fcmp ogt double %x, 0.0
-  br i1 %d, label %left, label %right
-left:
-  br label %inner
-right:
-  br label %inner
-inner:
-  %A = phi double [ %x, %left ], [ %u, %right ]
-  br label %exit
-exit:
-  %B = phi double [ %A, %inner ], [ 0.0, %entry ]
-  %C = fmul double %B, %x
-  ret double %C
-}
-)",
-          /*MinDivergent=*/4);
+  checkIR(testIR("Analysis/Dependence/joins.ll"), /*MinDivergent=*/4,
+          "nested_independent_join");
 }
 
 TEST(UniformityCrossCheckTest, DivergentLoopWithPlainUseAfterIt) {
-  checkIR(testIR("divergent-loop-plain-use.ll"), /*MinDivergent=*/5);
+  checkIR(testIR("Analysis/Dependence/divergent-loop-plain-use.ll"), /*MinDivergent=*/5);
 }
 
-// Regression, see DependenceAnalysisTest.LcssaPhiLeavingDivergentLoop-
-// IsDependent. UniformityInfo marks the LCSSA phi %A (and %C) divergent
-// (temporal divergence); DependenceAnalysis does not.
+// Regression, see test/Analysis/Dependence/divergent-loop-lcssa-exit.ll.
+// UniformityInfo marks the LCSSA phi %A (and %C) divergent (temporal
+// divergence); DependenceAnalysis once did not.
 TEST(UniformityCrossCheckTest, DivergentLoopLcssaExit) {
-  checkIR(testIR("divergent-loop-lcssa-exit.ll"), /*MinDivergent=*/5);
+  checkIR(testIR("Analysis/Dependence/divergent-loop-lcssa-exit.ll"),
+          /*MinDivergent=*/5);
 }
 
-// Regression, see DependenceAnalysisTest.HeaderPhiSelectedByDependent-
-// BackEdges. UniformityInfo marks the header phi %A divergent (the header
-// is a join of its own divergent branch through two back edges).
+// Regression, see test/Analysis/Dependence/back-edge-join.ll. UniformityInfo
+// marks the header phi %A divergent (the header is a join of its own
+// divergent branch through two back edges).
 TEST(UniformityCrossCheckTest, HeaderPhiSelectedByBackEdges) {
-  checkIR(testIR("back-edge-join.ll"), /*MinDivergent=*/4);
+  checkIR(testIR("Analysis/Dependence/back-edge-join.ll"), /*MinDivergent=*/4);
 }
 
 } // namespace

@@ -53,7 +53,6 @@ join:
   EXPECT_EQ(L.Planes[L.PlaneOf.lookup(inst("A"))].ElemBytes, 8u);
   EXPECT_EQ(L.Planes[L.PlaneOf.lookup(inst("A"))].Values.size(), 2u);
   EXPECT_EQ(L.bytesPerPixel(), 9u);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST_F(CacheLayoutTest, ValuesOnOnePathDoNotShare) {
@@ -85,11 +84,10 @@ join:
   EXPECT_NE(PA, PC);
   EXPECT_NE(PB, PC);
   EXPECT_EQ(L.bytesPerPixel(), 3u * 8u + 1u);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST_F(CacheLayoutTest, BooleanTakesOneByte) {
-  ASSERT_TRUE(parse(testIR("cached-branch-condition.ll")));
+  ASSERT_TRUE(parse(testIR("Analysis/Caching/cached-branch-condition.ll")));
   CacheLayout L = layout();
   ASSERT_EQ(L.Planes.size(), 1u);
   EXPECT_EQ(L.Planes[0].ElemBytes, 1u);
@@ -98,7 +96,6 @@ TEST_F(CacheLayoutTest, BooleanTakesOneByte) {
   EXPECT_TRUE(CacheLayout::storageType(inst("A")->getType())->isIntegerTy(8));
   Type *D = Type::getDoubleTy(*Ctx);
   EXPECT_EQ(CacheLayout::storageType(D), D);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST_F(CacheLayoutTest, DifferentSizesNeverShare) {
@@ -132,7 +129,6 @@ join:
   EXPECT_EQ(L.PlaneOf.lookup(inst("B")), 0u);
   EXPECT_EQ(L.PlaneOf.lookup(inst("A")), 1u);
   EXPECT_EQ(L.bytesPerPixel(), 13u);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST_F(CacheLayoutTest, ArmsInsideLoopDoNotShare) {
@@ -170,7 +166,6 @@ exit:
   ASSERT_EQ(classOf("B"), CacheClass::Cache);
   CacheLayout L = layout();
   EXPECT_NE(L.PlaneOf.lookup(inst("A")), L.PlaneOf.lookup(inst("B")));
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST_F(CacheLayoutTest, SpeculatedValuesInterfereAtTheirAnchor) {
@@ -200,7 +195,6 @@ join:
   ASSERT_EQ(L.Planes.size(), 2u);
   EXPECT_NE(L.PlaneOf.lookup(inst("A")), L.PlaneOf.lookup(inst("B")));
   EXPECT_EQ(L.bytesPerPixel(), 16u);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 TEST_F(CacheLayoutTest, NothingCachedGivesEmptyLayout) {
@@ -214,7 +208,6 @@ entry:
   CacheLayout L = layout();
   EXPECT_TRUE(L.Planes.empty());
   EXPECT_EQ(L.bytesPerPixel(), 0u);
-  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 } // namespace

@@ -1,0 +1,21 @@
+//===- Plugin.cpp - shaderjit's passes as an opt plugin -------------------===//
+///
+/// \file
+/// `opt -load-pass-plugin shaderjit-opt-plugin.so` makes
+/// `print<shaderjit-deps>`, `print<shaderjit-caching>` and `shaderjit-split`
+/// (with the analyses they need) known to opt's pipeline parser, as
+/// registerShaderjitPasses does for the specializer's PassBuilder.
+///
+//===----------------------------------------------------------------------===//
+
+#include "Transforms/Passes.h"
+
+#include "llvm/Config/llvm-config.h"
+#include "llvm/Passes/PassBuilder.h"
+#include "llvm/Passes/PassPlugin.h"
+
+extern "C" ::llvm::PassPluginLibraryInfo LLVM_ATTRIBUTE_WEAK
+llvmGetPassPluginInfo() {
+  return {LLVM_PLUGIN_API_VERSION, "shaderjit", LLVM_VERSION_STRING,
+          [](llvm::PassBuilder &PB) { shaderjit::registerShaderjitPasses(PB); }};
+}
