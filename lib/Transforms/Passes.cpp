@@ -30,7 +30,15 @@ void registerShaderjitPasses(PassBuilder &PB) {
           FPM.addPass(CachingAnalysisPrinterPass(outs()));
           return true;
         }
-        return false;
+        // require<...> and invalidate<...>, for testing the invalidation.
+        return parseAnalysisUtilityPasses<ControlRegionsAnalysis>(
+                   "shaderjit-regions", Name, FPM) ||
+               parseAnalysisUtilityPasses<DependenceAnalysis>("shaderjit-deps",
+                                                              Name, FPM) ||
+               parseAnalysisUtilityPasses<VaryingAnalysis>("shaderjit-varying",
+                                                           Name, FPM) ||
+               parseAnalysisUtilityPasses<CachingAnalysis>("shaderjit-caching",
+                                                           Name, FPM);
       });
   PB.registerPipelineParsingCallback(
       [](StringRef Name, ModulePassManager &MPM,

@@ -3,7 +3,9 @@
 /// \file
 /// Makes the analyses and passes known to a PassBuilder, so pipelines can
 /// name them: `print<shaderjit-deps>`, `print<shaderjit-caching>`,
-/// `shaderjit-split`.
+/// `shaderjit-split`, and `require<A>` and `invalidate<A>` for the analyses
+/// A = shaderjit-regions, shaderjit-deps, shaderjit-varying,
+/// shaderjit-caching.
 ///
 //===----------------------------------------------------------------------===//
 #ifndef SHADERJIT_TRANSFORMS_PASSES_H
