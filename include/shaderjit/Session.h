@@ -73,6 +73,8 @@ enum class FrameSource {
   OriginalFaster,
 };
 
+/// A short name: "original", "loader", "reader", "measuring" or
+/// "original-faster" (the viewer's protocol uses it).
 const char *frameSourceName(FrameSource S);
 
 /// What produced the last image update, and how long it took.

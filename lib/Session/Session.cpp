@@ -62,9 +62,9 @@ const char *frameSourceName(FrameSource S) {
   case FrameSource::Reader:
     return "reader";
   case FrameSource::Measuring:
-    return "original (timed against the reader)";
+    return "measuring";
   case FrameSource::OriginalFaster:
-    return "original (faster than the reader here)";
+    return "original-faster";
   }
   return "?";
 }

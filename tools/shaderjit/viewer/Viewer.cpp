@@ -277,23 +277,6 @@ json Viewer::state(const ViewerSession &V) const {
           {"previewMaxScale", PreviewMaxScale}};
 }
 
-/// Which kernel shaded a frame, as the page names it.
-const char *sourceId(FrameSource S) {
-  switch (S) {
-  case FrameSource::Original:
-    return "original";
-  case FrameSource::Loader:
-    return "loader";
-  case FrameSource::Reader:
-    return "reader";
-  case FrameSource::Measuring:
-    return "measuring";
-  case FrameSource::OriginalFaster:
-    return "original-faster";
-  }
-  return "original";
-}
-
 json Viewer::frameHeader(const ViewerSession &V) const {
   const FrameStats &F = V.S->lastFrame();
   double ShadeMs = F.ShadeSeconds * 1e3;
@@ -304,7 +287,7 @@ json Viewer::frameHeader(const ViewerSession &V) const {
             {"params", V.S->selectedParams()},
             {"compiling", compiling(V)},
             {"specialized", F.Specialized},
-            {"source", sourceId(F.Source)},
+            {"source", frameSourceName(F.Source)},
             {"readerMs", F.ReaderSeconds * 1e3},
             {"measuredOriginalMs", F.OriginalSeconds * 1e3},
             {"frameParams", V.FrameParams},
