@@ -1,4 +1,5 @@
-//===- shaderjit/Check.h - The specialization invariant, checked -*- C++ -*-===//
+//===- shaderjit/Check.h - The specialization invariant, checked -*- C++
+//-*-===//
 ///
 /// \file
 /// The invariant every specialization keeps: the loader's frame at the

@@ -40,8 +40,8 @@ struct KernelConfig {
 
 /// Colour planes of a span, float or double per KernelConfig::DoubleOutput.
 struct ColourPlanes {
-  std::vector<double> R, G, B;  ///< DoubleOutput
-  std::vector<float> Rf, Gf, Bf;  ///< float output
+  std::vector<double> R, G, B;   ///< DoubleOutput
+  std::vector<float> Rf, Gf, Bf; ///< float output
   /// The loader run that wrote these planes (Specialization::runLoader);
   /// 0 for planes no loader wrote.
   uint64_t LoaderRun = 0;
@@ -86,8 +86,8 @@ compileOriginal(const Shader &S, const KernelConfig &Config = {});
 /// One cache slot: a structure-of-arrays plane of ElemBytes per pixel.
 struct CacheSlotInfo {
   unsigned ElemBytes = 0;
-  std::string Type;                 ///< "double", "i32", "bool", ...
-  std::vector<std::string> Values;  ///< the cached values sharing the slot
+  std::string Type;                ///< "double", "i32", "bool", ...
+  std::vector<std::string> Values; ///< the cached values sharing the slot
   /// Per value: the IR instruction, and its shader source line and column
   /// (0 when unknown; library code is attributed to its call in the shader).
   std::vector<std::string> Instructions;
@@ -96,7 +96,7 @@ struct CacheSlotInfo {
 
 /// What a specialization caches, and how it was built.
 struct SpecializationInfo {
-  std::vector<std::string> Params;  ///< the parameter set P
+  std::vector<std::string> Params; ///< the parameter set P
   std::vector<CacheSlotInfo> Slots;
   unsigned BytesPerPixel = 0;
   /// G-buffer bytes per pixel the reader reads (4 per used input among i,

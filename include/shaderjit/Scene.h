@@ -30,9 +30,9 @@ struct Camera {
 };
 
 struct TriangleMesh {
-  std::vector<float> Positions;     ///< x, y, z per vertex
-  std::vector<float> Normals;       ///< empty, or x, y, z per vertex
-  std::vector<uint32_t> Triangles;  ///< three vertex indices per triangle
+  std::vector<float> Positions;    ///< x, y, z per vertex
+  std::vector<float> Normals;      ///< empty, or x, y, z per vertex
+  std::vector<uint32_t> Triangles; ///< three vertex indices per triangle
 };
 
 struct SceneObject {
@@ -47,7 +47,7 @@ struct SceneObject {
   /// composed with the world-to-object transform. Identity by default, so
   /// shade_inverse equals model_inverse.
   Mat4 ShadeTransform = identityMatrix();
-  TriangleMesh Mesh;  ///< Shape::Mesh only, in object space
+  TriangleMesh Mesh; ///< Shape::Mesh only, in object space
   /// A path (absolute, or resolved against the scene's folder) or the name
   /// of a shipped shader ("phong", "texture").
   std::string Shader;

@@ -32,7 +32,7 @@ struct ParamInfo {
   double Min = 0, Max = 1;
   bool HasDefault = false;
   bool HasRange = false;
-  unsigned Line = 0;  ///< Where the parameter is declared.
+  unsigned Line = 0; ///< Where the parameter is declared.
 
   /// The range sliders span and tests sample: the declared one, else the
   /// default +- 1.
@@ -49,7 +49,7 @@ struct ParamInfo {
 
 /// Seconds spent in each front-end stage.
 struct FrontendTimings {
-  double Clang = 0;       ///< Preprocess, parse, dialect checks, IR emission.
+  double Clang = 0; ///< Preprocess, parse, dialect checks, IR emission.
   double Canonicalize = 0;
 };
 
@@ -57,12 +57,12 @@ class Shader {
 public:
   /// Compiles a shader file. Diagnostics are in clang's format and name the
   /// file as given.
-  static Result<std::shared_ptr<const Shader>> compileFile(
-      const std::string &Path);
+  static Result<std::shared_ptr<const Shader>>
+  compileFile(const std::string &Path);
   /// Compiles shader source held in memory; Name is the file name used in
   /// diagnostics.
-  static Result<std::shared_ptr<const Shader>> compileSource(
-      const std::string &Source, const std::string &Name);
+  static Result<std::shared_ptr<const Shader>>
+  compileSource(const std::string &Source, const std::string &Name);
 
   /// Source of a shader shipped with shaderjit ("phong", "texture"), or
   /// nullopt.

@@ -102,8 +102,8 @@ public:
   Instruction *singleVaryingOperand(Instruction *X) const;
   bool recomputeCone(Instruction *X, SmallVectorImpl<Instruction *> &Cone);
 
-  DenseMap<const Instruction *, std::pair<BasicBlock *,
-                                          SmallVector<Instruction *, 8>>>
+  DenseMap<const Instruction *,
+           std::pair<BasicBlock *, SmallVector<Instruction *, 8>>>
       Speculations;
   unsigned Channels = 0;
   SmallVector<Value *, 3> ReturnParts;
@@ -380,8 +380,8 @@ void Classifier::run() {
     }
     drain();
     // Cached values the reader can recompute from what it has anyway.
-    for (Instruction *X : SmallVector<Instruction *, 16>(Cache.begin(),
-                                                         Cache.end())) {
+    for (Instruction *X :
+         SmallVector<Instruction *, 16>(Cache.begin(), Cache.end())) {
       SmallVector<Instruction *, MaxRecomputeOps> Cone;
       if (Speculations.count(X) || !recomputeCone(X, Cone))
         continue;
@@ -475,8 +475,8 @@ CachingInfo CachingAnalysis::run(Function &F, FunctionAnalysisManager &FAM) {
   return CI;
 }
 
-PreservedAnalyses CachingAnalysisPrinterPass::run(Function &F,
-                                                  FunctionAnalysisManager &FAM) {
+PreservedAnalyses
+CachingAnalysisPrinterPass::run(Function &F, FunctionAnalysisManager &FAM) {
   FAM.getResult<CachingAnalysis>(F).print(OS, F);
   return PreservedAnalyses::all();
 }

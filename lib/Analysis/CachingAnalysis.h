@@ -1,4 +1,5 @@
-//===- Analysis/CachingAnalysis.h - Static, cache, uniform, dynamic -*- C++ -*-===//
+//===- Analysis/CachingAnalysis.h - Static, cache, uniform, dynamic -*- C++
+//-*-===//
 ///
 /// \file
 /// The caching analysis of the paper's section 3.2 in SSA form
@@ -70,9 +71,7 @@ public:
   unsigned readerChannels() const { return ReaderChannels; }
   /// The value of each returned component when the return is a chain of
   /// insertvalues (empty otherwise: the reader then writes all three).
-  llvm::ArrayRef<llvm::Value *> returnComponents() const {
-    return ReturnParts;
-  }
+  llvm::ArrayRef<llvm::Value *> returnComponents() const { return ReturnParts; }
 
   const ParamDependence &dependence() const { return *Deps; }
   const ParamDependence &varying() const { return *Varying; }

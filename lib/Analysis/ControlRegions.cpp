@@ -46,7 +46,8 @@ ControlRegions::ControlRegions(const Function &F, const PostDominatorTree &PDT,
         R.IPD = Idom->getBlock();
     const Loop *BranchLoop = LI.getLoopFor(&BB);
     // Edges P -> X traversed by each successor's walk.
-    DenseMap<const BasicBlock *, SmallVector<std::pair<const BasicBlock *, unsigned>, 4>>
+    DenseMap<const BasicBlock *,
+             SmallVector<std::pair<const BasicBlock *, unsigned>, 4>>
         Edges;
     auto Record = [&](const BasicBlock *X, const BasicBlock *P, unsigned K) {
       auto &E = Edges[X];
@@ -55,8 +56,8 @@ ControlRegions::ControlRegions(const Function &F, const PostDominatorTree &PDT,
     };
     for (unsigned K = 0; K < Succs.size(); ++K) {
       SmallPtrSet<const BasicBlock *, 16> Expanded;
-      SmallVector<std::pair<const BasicBlock *, const BasicBlock *>, 16> Work = {
-          {&BB, Succs[K]}};
+      SmallVector<std::pair<const BasicBlock *, const BasicBlock *>, 16> Work =
+          {{&BB, Succs[K]}};
       while (!Work.empty()) {
         auto [P, X] = Work.pop_back_val();
         Record(X, P, K);

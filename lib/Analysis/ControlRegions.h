@@ -36,8 +36,9 @@ struct BranchRegion {
   llvm::SmallPtrSet<const llvm::BasicBlock *, 16> Blocks;
   llvm::SmallPtrSet<const llvm::BasicBlock *, 8> Joins;
   /// For each join, the edges into it with the successor walk that took each.
-  llvm::DenseMap<const llvm::BasicBlock *,
-                 llvm::SmallVector<std::pair<const llvm::BasicBlock *, unsigned>, 4>>
+  llvm::DenseMap<
+      const llvm::BasicBlock *,
+      llvm::SmallVector<std::pair<const llvm::BasicBlock *, unsigned>, 4>>
       JoinEdges;
 };
 

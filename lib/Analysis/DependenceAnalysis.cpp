@@ -15,9 +15,9 @@
 /// 3. Divergent loops: a loop is divergent if one of its exiting branches is
 ///    dependent, an exiting block lies in the region of a dependent branch
 ///    inside the loop, or a dependent branch inside the loop can lead back
-///    to the header without passing an exit. A use outside a divergent loop of a value
-///    defined in it is dependent (the value depends on how many iterations
-///    ran).
+///    to the header without passing an exit. A use outside a divergent loop of
+///    a value defined in it is dependent (the value depends on how many
+///    iterations ran).
 /// 4. Blocks in the region of a dependent branch, and the blocks of
 ///    divergent loops, are controlled: they run, or run a number of times,
 ///    that depends on P.
@@ -81,11 +81,9 @@ bool reachesHeaderAvoiding(const BasicBlock *B, const BasicBlock *X,
 
 } // namespace
 
-ParamDependence
-ParamDependence::compute(Function &F,
-                         function_ref<bool(const Argument &)> IsSeed,
-                         const ControlRegions &CR, const LoopInfo &LI,
-                         AnalysisKey *Key) {
+ParamDependence ParamDependence::compute(
+    Function &F, function_ref<bool(const Argument &)> IsSeed,
+    const ControlRegions &CR, const LoopInfo &LI, AnalysisKey *Key) {
   ParamDependence DI;
   DI.Key = Key;
   DI.Regions = &CR;

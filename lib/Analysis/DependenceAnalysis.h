@@ -42,9 +42,7 @@ public:
           llvm::AnalysisKey *Key);
 
   /// True for a seed argument or an instruction that may depend on one.
-  bool isDependent(const llvm::Value *V) const {
-    return Dependent.contains(V);
-  }
+  bool isDependent(const llvm::Value *V) const { return Dependent.contains(V); }
   /// True for a block that runs, or runs a number of times, that depends on
   /// the seeds: in the region of a dependent branch or in a divergent loop.
   bool isControlled(const llvm::BasicBlock *BB) const {

@@ -32,8 +32,8 @@
 #include "Frontend/ShadeABI.h"
 
 #include "llvm/Analysis/CGSCCPassManager.h"
-#include "llvm/Bitcode/BitcodeReader.h"
 #include "llvm/Analysis/LoopAnalysisManager.h"
+#include "llvm/Bitcode/BitcodeReader.h"
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/InstIterator.h"
 #include "llvm/IR/Instructions.h"
@@ -97,9 +97,9 @@ Expected<Function *> buildWrapper(Module &M, Function &Shader,
   for (const ParamInfo &P : Iface.Params)
     ArgTys.push_back(P.Type == ParamInfo::Kind::Int ? I32 : F64);
   Type *RetTy = StructType::get(Ctx, {F64, F64, F64});
-  auto *Wrapper =
-      Function::Create(FunctionType::get(RetTy, ArgTys, false),
-                       GlobalValue::ExternalLinkage, shadeabi::ShadeFunction, M);
+  auto *Wrapper = Function::Create(FunctionType::get(RetTy, ArgTys, false),
+                                   GlobalValue::ExternalLinkage,
+                                   shadeabi::ShadeFunction, M);
   for (const char *A : {"target-cpu", "target-features", "tune-cpu"})
     if (Shader.hasFnAttribute(A))
       Wrapper->addFnAttr(Shader.getFnAttribute(A));
@@ -116,8 +116,9 @@ Expected<Function *> buildWrapper(Module &M, Function &Shader,
   auto Aggregate = [&](unsigned FirstArg, unsigned N, const Twine &Name) {
     AllocaInst *A = B.CreateAlloca(ArrayType::get(F64, N), nullptr, Name);
     for (unsigned K = 0; K < N; ++K)
-      B.CreateStore(Wrapper->getArg(FirstArg + K),
-                    B.CreateConstInBoundsGEP2_32(A->getAllocatedType(), A, 0, K));
+      B.CreateStore(
+          Wrapper->getArg(FirstArg + K),
+          B.CreateConstInBoundsGEP2_32(A->getAllocatedType(), A, 0, K));
     return A;
   };
   AllocaInst *Eye = Aggregate(shadeabi::ArgEye, 3, "eye_position");
@@ -127,21 +128,27 @@ Expected<Function *> buildWrapper(Module &M, Function &Shader,
   AllocaInst *Shade = Aggregate(shadeabi::ArgShadeInverse, 16, "shade_inverse");
   AllocaInst *Image = B.CreateAlloca(ArrayType::get(F64, 3), nullptr, "dib");
   for (unsigned K = 0; K < 3; ++K)
-    B.CreateStore(ConstantFP::get(F64, 0.0),
-                  B.CreateConstInBoundsGEP2_32(Image->getAllocatedType(),
-                                               Image, 0, K));
+    B.CreateStore(
+        ConstantFP::get(F64, 0.0),
+        B.CreateConstInBoundsGEP2_32(Image->getAllocatedType(), Image, 0, K));
 
   // The shader's arguments, by standard position.
-  Value *Standard[NumStandardParams] = {
-      Wrapper->getArg(shadeabi::ArgI), Wrapper->getArg(shadeabi::ArgJ),   Eye,
-      Normal,  Wrapper->getArg(shadeabi::ArgDepth), View, Model, Shade, Image};
+  Value *Standard[NumStandardParams] = {Wrapper->getArg(shadeabi::ArgI),
+                                        Wrapper->getArg(shadeabi::ArgJ),
+                                        Eye,
+                                        Normal,
+                                        Wrapper->getArg(shadeabi::ArgDepth),
+                                        View,
+                                        Model,
+                                        Shade,
+                                        Image};
   SmallVector<Value *, 32> CallArgs;
   for (unsigned K = 0; K < Shader.arg_size(); ++K) {
     Argument *Formal = Shader.getArg(K);
-    Value *Actual = K < NumStandardParams
-                        ? Standard[K]
-                        : Wrapper->getArg(shadeabi::ArgFirstParam + K -
-                                          NumStandardParams);
+    Value *Actual =
+        K < NumStandardParams
+            ? Standard[K]
+            : Wrapper->getArg(shadeabi::ArgFirstParam + K - NumStandardParams);
     if (Actual->getType() != Formal->getType())
       return internalError("unexpected lowering of shader parameter " +
                            Twine(K + 1));
@@ -153,8 +160,8 @@ Expected<Function *> buildWrapper(Module &M, Function &Shader,
 
   Value *Colour = PoisonValue::get(RetTy);
   for (unsigned K = 0; K < 3; ++K) {
-    Value *C = B.CreateLoad(
-        F64, B.CreateConstInBoundsGEP2_32(Image->getAllocatedType(), Image, 0, K));
+    Value *C = B.CreateLoad(F64, B.CreateConstInBoundsGEP2_32(
+                                     Image->getAllocatedType(), Image, 0, K));
     Colour = B.CreateInsertValue(Colour, C, K);
   }
   B.CreateRet(Colour);
@@ -210,13 +217,15 @@ void defineUndefinedBehaviour(Function &F) {
         unsigned W = T->getIntegerBitWidth();
         Value *Overflow = B.CreateAnd(
             B.CreateICmpEQ(D, ConstantInt::getSigned(T, -1)),
-            B.CreateICmpEQ(X, ConstantInt::get(T, APInt::getSignedMinValue(W))));
+            B.CreateICmpEQ(X,
+                           ConstantInt::get(T, APInt::getSignedMinValue(W))));
         Bad = B.CreateOr(Zero, Overflow);
       }
       // Dividing by 1 instead gives INT_MIN / -1's wrapped result (and a
       // remainder of 0) for free.
       Value *SafeD = B.CreateSelect(Bad, ConstantInt::get(T, 1), D);
-      Value *Q = B.CreateBinOp(Instruction::BinaryOps(I->getOpcode()), X, SafeD);
+      Value *Q =
+          B.CreateBinOp(Instruction::BinaryOps(I->getOpcode()), X, SafeD);
       Value *R = B.CreateSelect(Zero, ConstantInt::get(T, 0), Q);
       I->replaceAllUsesWith(R);
       I->eraseFromParent();
@@ -228,8 +237,8 @@ void defineUndefinedBehaviour(Function &F) {
       Type *T = I->getType();
       unsigned W = T->getScalarSizeInBits();
       if (isPowerOf2_32(W))
-        I->setOperand(1, B.CreateAnd(I->getOperand(1),
-                                     ConstantInt::get(T, W - 1)));
+        I->setOperand(
+            1, B.CreateAnd(I->getOperand(1), ConstantInt::get(T, W - 1)));
       break;
     }
     case Instruction::FPToSI:
@@ -237,8 +246,8 @@ void defineUndefinedBehaviour(Function &F) {
       Intrinsic::ID ID = I->getOpcode() == Instruction::FPToSI
                              ? Intrinsic::fptosi_sat
                              : Intrinsic::fptoui_sat;
-      Value *R = B.CreateIntrinsic(ID, {I->getType(), I->getOperand(0)->getType()},
-                                   {I->getOperand(0)});
+      Value *R = B.CreateIntrinsic(
+          ID, {I->getType(), I->getOperand(0)->getType()}, {I->getOperand(0)});
       I->replaceAllUsesWith(R);
       I->eraseFromParent();
       break;
@@ -280,8 +289,8 @@ Error canonicalizeShader(Module &M, const ShaderInterface &Iface) {
   FPM.addPass(EarlyCSEPass());
   FPM.addPass(InstCombinePass());
   FPM.addPass(SimplifyCFGPass());
-  FPM.addPass(createFunctionToLoopPassAdaptor(
-      LICMPass(LICMOptions()), /*UseMemorySSA=*/true));
+  FPM.addPass(createFunctionToLoopPassAdaptor(LICMPass(LICMOptions()),
+                                              /*UseMemorySSA=*/true));
   FPM.addPass(SROAPass(SROAOptions::ModifyCFG));
   FPM.addPass(InstCombinePass());
   FPM.addPass(SimplifyCFGPass());

@@ -50,7 +50,8 @@ struct ParamPragma {
 };
 
 /// Reports a formatted error through clang's diagnostics.
-void error(DiagnosticsEngine &Diags, SourceLocation Loc, const std::string &Msg) {
+void error(DiagnosticsEngine &Diags, SourceLocation Loc,
+           const std::string &Msg) {
   unsigned ID = Diags.getCustomDiagID(DiagnosticsEngine::Error, "%0");
   Diags.Report(Loc, ID) << Msg;
 }
@@ -236,8 +237,7 @@ void DialectChecker::checkType(QualType T, SourceLocation Loc,
       error(Diags, Loc, What + " cannot have type 'void'");
     return;
   }
-  if (C->isPointerType() || C->isBlockPointerType() ||
-      C->isReferenceType()) {
+  if (C->isPointerType() || C->isBlockPointerType() || C->isReferenceType()) {
     error(Diags, Loc,
           "pointer type '" + Spelled + "' of " + What +
               " is not allowed in a shader");
@@ -419,22 +419,21 @@ void DialectChecker::checkRecursion() {
   enum class Mark { White, Grey, Black };
   llvm::DenseMap<const FunctionDecl *, Mark> Marks;
   llvm::SmallPtrSet<const FunctionDecl *, 8> Reported;
-  std::function<void(const FunctionDecl *)> Visit =
-      [&](const FunctionDecl *F) {
-        Marks[F] = Mark::Grey;
-        for (auto &[Callee, Loc] : Calls.lookup(F)) {
-          Mark M = Marks.lookup(Callee);
-          if (M == Mark::Grey) {
-            if (Reported.insert(Callee).second)
-              error(Diags, Loc,
-                    "recursive call to '" + Callee->getNameAsString() +
-                        "' is not allowed in a shader");
-          } else if (M == Mark::White) {
-            Visit(Callee);
-          }
-        }
-        Marks[F] = Mark::Black;
-      };
+  std::function<void(const FunctionDecl *)> Visit = [&](const FunctionDecl *F) {
+    Marks[F] = Mark::Grey;
+    for (auto &[Callee, Loc] : Calls.lookup(F)) {
+      Mark M = Marks.lookup(Callee);
+      if (M == Mark::Grey) {
+        if (Reported.insert(Callee).second)
+          error(Diags, Loc,
+                "recursive call to '" + Callee->getNameAsString() +
+                    "' is not allowed in a shader");
+      } else if (M == Mark::White) {
+        Visit(Callee);
+      }
+    }
+    Marks[F] = Mark::Black;
+  };
   for (FunctionDecl *F : Defined)
     if (Marks.lookup(F->getCanonicalDecl()) == Mark::White)
       Visit(F->getCanonicalDecl());
@@ -444,16 +443,15 @@ void DialectChecker::checkShaderSignature(FunctionDecl *Shader) {
   static const struct {
     const char *Type;
     const char *Name;
-  } Standard[NumStandardParams] = {
-      {"int", "i"},
-      {"int", "j"},
-      {"Vec", "eye_position"},
-      {"Vec", "surface_normal"},
-      {"Flt", "depth"},
-      {"Matrix", "view_inverse"},
-      {"Matrix", "model_inverse"},
-      {"Matrix", "shade_inverse"},
-      {"PImageStruct", "dib"}};
+  } Standard[NumStandardParams] = {{"int", "i"},
+                                   {"int", "j"},
+                                   {"Vec", "eye_position"},
+                                   {"Vec", "surface_normal"},
+                                   {"Flt", "depth"},
+                                   {"Matrix", "view_inverse"},
+                                   {"Matrix", "model_inverse"},
+                                   {"Matrix", "shade_inverse"},
+                                   {"PImageStruct", "dib"}};
   const char *Expected =
       "(int i, int j, Vec eye_position, Vec surface_normal, Flt depth, "
       "Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse, "
@@ -469,8 +467,8 @@ void DialectChecker::checkShaderSignature(FunctionDecl *Shader) {
       error(Diags, Shader->getLocation(),
             "the shader '" + Name + "' has " + std::to_string(N) +
                 " parameters; it must begin with the " +
-                std::to_string(NumStandardParams) +
-                " standard parameters " + Expected);
+                std::to_string(NumStandardParams) + " standard parameters " +
+                Expected);
       return;
     }
     ParmVarDecl *P = Shader->getParamDecl(K);
@@ -522,19 +520,20 @@ void DialectChecker::checkShaderSignature(FunctionDecl *Shader) {
   // Match the pragmas with the parameters.
   llvm::StringMap<SourceLocation> Seen;
   for (const ParamPragma &P : Pragmas) {
-    auto It = std::find_if(Out.Params.begin(), Out.Params.end(),
-                           [&](const ParamInfo &I) { return I.Name == P.Name; });
+    auto It =
+        std::find_if(Out.Params.begin(), Out.Params.end(),
+                     [&](const ParamInfo &I) { return I.Name == P.Name; });
     if (It == Out.Params.end()) {
       error(Diags, P.Loc,
             "'#pragma shaderjit param' names '" + P.Name +
-                "', which is not a control parameter of shader '" + Name +
-                "'");
+                "', which is not a control parameter of shader '" + Name + "'");
       continue;
     }
     if (!Seen.insert({P.Name, P.Loc}).second) {
       error(Diags, P.Loc,
-            "parameter '" + P.Name + "' already has a '#pragma shaderjit "
-                                     "param'");
+            "parameter '" + P.Name +
+                "' already has a '#pragma shaderjit "
+                "param'");
       continue;
     }
     if (P.Range) {

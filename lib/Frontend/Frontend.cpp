@@ -245,16 +245,38 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
     FS->addFile(Path, 0, llvm::MemoryBuffer::getMemBuffer(H.Text, Path));
   }
 
-  std::vector<const char *> Args = {
-      "clang", "-c", "-x", "c", "-std=c11", "-O2", "-Xclang",
-      "-disable-llvm-passes", "-fno-math-errno", "-ffp-contract=off",
-"-nostdinc", "-fno-stack-protector", "-gline-tables-only", "-fno-discard-value-names", "-fno-finite-loops", "-fno-ident", "-ferror-limit=50",
-      "-fmessage-length=0", "-fno-color-diagnostics", "-fno-caret-diagnostics",
-      "-Werror=uninitialized", "-Werror=sometimes-uninitialized",
-      "-Werror=return-type", "-Werror=implicit-int",
-      "-Werror=implicit-function-declaration", "-Werror=incompatible-pointer-types",
-      "-Werror=int-conversion", "-I", HeaderDir, "-include", HeaderPath,
-      MainName.c_str()};
+  std::vector<const char *> Args = {"clang",
+                                    "-c",
+                                    "-x",
+                                    "c",
+                                    "-std=c11",
+                                    "-O2",
+                                    "-Xclang",
+                                    "-disable-llvm-passes",
+                                    "-fno-math-errno",
+                                    "-ffp-contract=off",
+                                    "-nostdinc",
+                                    "-fno-stack-protector",
+                                    "-gline-tables-only",
+                                    "-fno-discard-value-names",
+                                    "-fno-finite-loops",
+                                    "-fno-ident",
+                                    "-ferror-limit=50",
+                                    "-fmessage-length=0",
+                                    "-fno-color-diagnostics",
+                                    "-fno-caret-diagnostics",
+                                    "-Werror=uninitialized",
+                                    "-Werror=sometimes-uninitialized",
+                                    "-Werror=return-type",
+                                    "-Werror=implicit-int",
+                                    "-Werror=implicit-function-declaration",
+                                    "-Werror=incompatible-pointer-types",
+                                    "-Werror=int-conversion",
+                                    "-I",
+                                    HeaderDir,
+                                    "-include",
+                                    HeaderPath,
+                                    MainName.c_str()};
 
   CollectingConsumer Consumer(Diags);
   auto DiagOpts = llvm::makeIntrusiveRefCnt<clang::DiagnosticOptions>();
@@ -322,8 +344,7 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
   I->IRHash = hashHex(I->Bitcode);
   I->Name = Iface.FunctionName;
   I->Params = Iface.Params;
-  return std::shared_ptr<const Shader>(
-      std::make_shared<Shader>(std::move(I)));
+  return std::shared_ptr<const Shader>(std::make_shared<Shader>(std::move(I)));
 }
 
 Status checkParamValues(const Shader &S, const std::vector<double> &Values) {

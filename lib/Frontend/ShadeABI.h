@@ -28,10 +28,10 @@ constexpr const char *DependentAttr = "shaderjit.dependent";
 
 constexpr unsigned ArgI = 0;
 constexpr unsigned ArgJ = 1;
-constexpr unsigned ArgEye = 2;     ///< three doubles
-constexpr unsigned ArgNormal = 5;  ///< three doubles
+constexpr unsigned ArgEye = 2;    ///< three doubles
+constexpr unsigned ArgNormal = 5; ///< three doubles
 constexpr unsigned ArgDepth = 8;
-constexpr unsigned ArgViewInverse = 9;   ///< sixteen doubles, row-major
+constexpr unsigned ArgViewInverse = 9; ///< sixteen doubles, row-major
 constexpr unsigned ArgModelInverse = 25;
 constexpr unsigned ArgShadeInverse = 41;
 constexpr unsigned ArgFirstParam = 57;

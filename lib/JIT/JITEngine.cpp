@@ -10,9 +10,9 @@
 ///    vectorization on; in fast mode with contraction allowed; the math
 ///    library is the shader's own IR in both modes, so no vector library is
 ///    registered), then generates a relocatable object and links it into a
-///    JITDylib of its own (so names never clash and dropping a kernel frees its code). The
-///    object is kept: the disk cache stores it and loadObject links it again
-///    in a later process.
+///    JITDylib of its own (so names never clash and dropping a kernel frees its
+///    code). The object is kept: the disk cache stores it and loadObject links
+///    it again in a later process.
 /// 3. A module of several kernels (a loader and its reader) is cut into one
 ///    module per kernel, each in a context of its own, optimized and
 ///    generated on a thread of its own: the cold latency of a
@@ -20,8 +20,8 @@
 ///
 //===----------------------------------------------------------------------===//
 
-#include "JIT/JIT.h"
 #include "Frontend/AnalysisManagers.h"
+#include "JIT/JIT.h"
 
 #include "llvm/ADT/ScopeExit.h"
 #include "llvm/Bitcode/BitcodeReader.h"
@@ -67,25 +67,42 @@ using D2 = double (*)(double, double);
 /// generator introduce for it) and the memory intrinsics' expansions.
 std::vector<std::pair<const char *, void *>> allowList() {
   return {
-      {"sqrt", (void *)(D1)::sqrt},     {"pow", (void *)(D2)::pow},
-      {"exp", (void *)(D1)::exp},       {"exp2", (void *)(D1)::exp2},
-      {"exp10", (void *)(D1)::exp10},   {"expm1", (void *)(D1)::expm1},
-      {"log", (void *)(D1)::log},       {"log2", (void *)(D1)::log2},
-      {"log10", (void *)(D1)::log10},   {"log1p", (void *)(D1)::log1p},
-      {"sin", (void *)(D1)::sin},       {"cos", (void *)(D1)::cos},
-      {"tan", (void *)(D1)::tan},       {"asin", (void *)(D1)::asin},
-      {"acos", (void *)(D1)::acos},     {"atan", (void *)(D1)::atan},
-      {"atan2", (void *)(D2)::atan2},   {"sinh", (void *)(D1)::sinh},
-      {"cosh", (void *)(D1)::cosh},     {"tanh", (void *)(D1)::tanh},
-      {"floor", (void *)(D1)::floor},   {"ceil", (void *)(D1)::ceil},
-      {"trunc", (void *)(D1)::trunc},   {"round", (void *)(D1)::round},
-      {"rint", (void *)(D1)::rint},     {"nearbyint", (void *)(D1)::nearbyint},
-      {"fabs", (void *)(D1)::fabs},     {"fmod", (void *)(D2)::fmod},
-      {"fmin", (void *)(D2)::fmin},     {"fmax", (void *)(D2)::fmax},
-      {"hypot", (void *)(D2)::hypot},   {"cbrt", (void *)(D1)::cbrt},
+      {"sqrt", (void *)(D1)::sqrt},
+      {"pow", (void *)(D2)::pow},
+      {"exp", (void *)(D1)::exp},
+      {"exp2", (void *)(D1)::exp2},
+      {"exp10", (void *)(D1)::exp10},
+      {"expm1", (void *)(D1)::expm1},
+      {"log", (void *)(D1)::log},
+      {"log2", (void *)(D1)::log2},
+      {"log10", (void *)(D1)::log10},
+      {"log1p", (void *)(D1)::log1p},
+      {"sin", (void *)(D1)::sin},
+      {"cos", (void *)(D1)::cos},
+      {"tan", (void *)(D1)::tan},
+      {"asin", (void *)(D1)::asin},
+      {"acos", (void *)(D1)::acos},
+      {"atan", (void *)(D1)::atan},
+      {"atan2", (void *)(D2)::atan2},
+      {"sinh", (void *)(D1)::sinh},
+      {"cosh", (void *)(D1)::cosh},
+      {"tanh", (void *)(D1)::tanh},
+      {"floor", (void *)(D1)::floor},
+      {"ceil", (void *)(D1)::ceil},
+      {"trunc", (void *)(D1)::trunc},
+      {"round", (void *)(D1)::round},
+      {"rint", (void *)(D1)::rint},
+      {"nearbyint", (void *)(D1)::nearbyint},
+      {"fabs", (void *)(D1)::fabs},
+      {"fmod", (void *)(D2)::fmod},
+      {"fmin", (void *)(D2)::fmin},
+      {"fmax", (void *)(D2)::fmax},
+      {"hypot", (void *)(D2)::hypot},
+      {"cbrt", (void *)(D1)::cbrt},
       {"ldexp", (void *)(double (*)(double, int))::ldexp},
       {"sincos", (void *)(void (*)(double, double *, double *))::sincos},
-      {"memset", (void *)::memset},     {"memcpy", (void *)::memcpy},
+      {"memset", (void *)::memset},
+      {"memcpy", (void *)::memcpy},
       {"memmove", (void *)::memmove},
   };
 }
@@ -239,7 +256,8 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
   PTO.SLPVectorization = true;
   PassBuilder PB(TM->get(), PTO);
   AnalysisManagers AM(PB);
-  ModulePassManager MPM = PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3);
+  ModulePassManager MPM =
+      PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3);
   MPM.run(M, AM.MAM);
 }
 
@@ -365,8 +383,8 @@ JITEngine::loadObject(const std::string &Object,
   auto T0 = std::chrono::steady_clock::now();
   auto I = std::make_unique<CompiledModule::Impl>();
   I->ES = &P->J->getExecutionSession();
-  auto JD = P->J->createJITDylib("<kernels " +
-                                 std::to_string(ModuleCounter++) + ">");
+  auto JD =
+      P->J->createJITDylib("<kernels " + std::to_string(ModuleCounter++) + ">");
   if (!JD)
     return JD.takeError();
   I->Dylib = &*JD;

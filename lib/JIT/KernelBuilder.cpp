@@ -76,12 +76,12 @@ void addIterationBudget(Function &Loop, CallInst &BodyCall,
   Type *I64 = Type::getInt64Ty(Ctx);
   for (BasicBlock *H : Headers) {
     IRBuilder<> B(&*H->getFirstInsertionPt());
-    Value *N = B.CreateAdd(B.CreateLoad(I64, Iterations),
-                           ConstantInt::get(I64, 1));
+    Value *N =
+        B.CreateAdd(B.CreateLoad(I64, Iterations), ConstantInt::get(I64, 1));
     B.CreateStore(N, Iterations);
     Value *Over = B.CreateICmpUGT(N, ConstantInt::get(I64, IterationBudget));
-    Instruction *Then = SplitBlockAndInsertIfThen(
-        Over, &*B.GetInsertPoint(), /*Unreachable=*/true);
+    Instruction *Then = SplitBlockAndInsertIfThen(Over, &*B.GetInsertPoint(),
+                                                  /*Unreachable=*/true);
     B.SetInsertPoint(Then);
     B.CreateStore(ConstantInt::get(Type::getInt32Ty(Ctx), 1), Status);
     B.CreateRetVoid();
@@ -111,9 +111,9 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   SmallVector<Type *, 32> LoopTys(7 + NumPlanes + 4, Ptr);
   LoopTys.push_back(I64);
   LoopTys.push_back(I64);
-  auto *Loop = Function::Create(
-      FunctionType::get(Type::getVoidTy(Ctx), LoopTys, false),
-      GlobalValue::InternalLinkage, Name + ".loop", M);
+  auto *Loop =
+      Function::Create(FunctionType::get(Type::getVoidTy(Ctx), LoopTys, false),
+                       GlobalValue::InternalLinkage, Name + ".loop", M);
   Loop->addFnAttr(Attribute::AlwaysInline);
   Loop->addFnAttr(Attribute::NoUnwind);
   for (const char *A : {"target-cpu", "target-features", "tune-cpu"})

@@ -23,10 +23,10 @@ Mat4 placement(double Scale, double Degrees, Vec3 Translate) {
   // Scale, then rotate about y, then translate.
   const double Pi = 3.14159265358979323846;
   double C = std::cos(Degrees * Pi / 180), S = std::sin(Degrees * Pi / 180);
-  return {Scale * C,  0, Scale * S, Translate.X, //
-          0,          Scale, 0,     Translate.Y, //
-          -Scale * S, 0, Scale * C, Translate.Z, //
-          0,          0, 0,         1};
+  return {Scale * C,  0,     Scale * S, Translate.X, //
+          0,          Scale, 0,         Translate.Y, //
+          -Scale * S, 0,     Scale * C, Translate.Z, //
+          0,          0,     0,         1};
 }
 
 /// A torus around the y axis: ring radius 1, tube radius Tube.
@@ -66,8 +66,8 @@ SceneObject phongObject(std::string Name, SceneObject::Shape Kind,
   O.Kind = Kind;
   O.Transform = Transform;
   O.Shader = "phong";
-  O.Params = {{"red", R}, {"green", G}, {"blue", B},
-              {"lx", 4.0}, {"ly", 7.0}, {"lz", 6.0}};
+  O.Params = {{"red", R},  {"green", G}, {"blue", B},
+              {"lx", 4.0}, {"ly", 7.0},  {"lz", 6.0}};
   return O;
 }
 
@@ -98,9 +98,9 @@ Scene defaultScene() {
   S.Objects.push_back(phongObject("box", SceneObject::Shape::Box,
                                   placement(0.7, 35, {1.3, 0.7, -1.6}), 0.25,
                                   0.7, 0.3));
-  SceneObject Torus = phongObject("torus", SceneObject::Shape::Mesh,
-                                  placement(0.6, 0, {-0.1, 0.22, 1.3}), 0.9,
-                                  0.7, 0.2);
+  SceneObject Torus =
+      phongObject("torus", SceneObject::Shape::Mesh,
+                  placement(0.6, 0, {-0.1, 0.22, 1.3}), 0.9, 0.7, 0.2);
   Torus.Mesh = makeTorus(0.35, 64, 32);
   S.Objects.push_back(std::move(Torus));
   return S;

@@ -83,10 +83,10 @@ CameraFrame makeCameraFrame(const Camera &Cam, int W, int H) {
   F.E = T;
   // Screen (i, j, depth, 1) to camera space (right, up, forward): after the
   // divide by w = depth, z_cam * (A (i + .5) + B, C (j + .5) + E, 1).
-  Mat4 ScreenToCam = {F.A, 0, 0, F.A / 2 + F.B, //
+  Mat4 ScreenToCam = {F.A, 0,   0, F.A / 2 + F.B, //
                       0,   F.C, 0, F.C / 2 + F.E, //
-                      0,   0, 0, 1, //
-                      0,   0, 1, 0};
+                      0,   0,   0, 1,             //
+                      0,   0,   1, 0};
   Mat4 CamToWorld = {F.Right.X, F.Up.X, F.Forward.X, F.Eye.X, //
                      F.Right.Y, F.Up.Y, F.Forward.Y, F.Eye.Y, //
                      F.Right.Z, F.Up.Z, F.Forward.Z, F.Eye.Z, //
@@ -119,13 +119,12 @@ bool checkImageSize(double W, double H, std::string &Message) {
     return false;
   }
   if (W * H > double(MaxPixels) || W > INT_MAX || H > INT_MAX) {
-    std::snprintf(Buf, sizeof Buf,
-                  "%.0fx%.0f pixels would need %s of G-buffer; the limit is "
-                  "%zu pixels (%s)",
-                  W, H, formatBytes(W * H * GBufferBytesPerPixel).c_str(),
-                  MaxPixels,
-                  formatBytes(double(MaxPixels) * GBufferBytesPerPixel)
-                      .c_str());
+    std::snprintf(
+        Buf, sizeof Buf,
+        "%.0fx%.0f pixels would need %s of G-buffer; the limit is "
+        "%zu pixels (%s)",
+        W, H, formatBytes(W * H * GBufferBytesPerPixel).c_str(), MaxPixels,
+        formatBytes(double(MaxPixels) * GBufferBytesPerPixel).c_str());
     Message = Buf;
     return false;
   }
@@ -155,14 +154,14 @@ struct TraceContext {
   double BestT = std::numeric_limits<double>::infinity();
   unsigned BestGeom = RTC_INVALID_GEOMETRY_ID;
   unsigned BestPrim = 0;
-  Vec3 ObjectNormal; ///< analytic shapes: the object-space normal at the hit
+  Vec3 ObjectNormal;   ///< analytic shapes: the object-space normal at the hit
   double U = 0, V = 0; ///< meshes: barycentrics of the hit
 };
 
 struct ShapeData {
   SceneObject::Shape Kind;
-  Mat4 Transform;   ///< object to world
-  Mat4 Inverse;     ///< world to object
+  Mat4 Transform; ///< object to world
+  Mat4 Inverse;   ///< world to object
   /// Meshes: world-space vertices in double, object-space normals.
   std::vector<Vec3> World;
   const TriangleMesh *Mesh = nullptr;
@@ -249,8 +248,8 @@ bool intersectBox(Vec3 O, Vec3 D, double TMax, double &T, Vec3 &N) {
 /// two triangles; an overlap of 1e-9 is harmless for the closest hit.
 constexpr double EdgeSlack = 1e-9;
 
-bool intersectTriangle(Vec3 O, Vec3 D, Vec3 P0, Vec3 P1, Vec3 P2,
-                       double TMax, double &T, double &U, double &V) {
+bool intersectTriangle(Vec3 O, Vec3 D, Vec3 P0, Vec3 P1, Vec3 P2, double TMax,
+                       double &T, double &U, double &V) {
   Vec3 E1 = sub(P1, P0), E2 = sub(P2, P0);
   Vec3 Pv = cross(D, E2);
   double Det = dot(E1, Pv);
@@ -279,8 +278,8 @@ bool ShapeData::intersect(unsigned Prim, const Vec3 &O, const Vec3 &D,
                           double &V) const {
   if (Kind == SceneObject::Shape::Mesh) {
     const uint32_t *Tri = &Mesh->Triangles[size_t(Prim) * 3];
-    return intersectTriangle(O, D, World[Tri[0]], World[Tri[1]],
-                             World[Tri[2]], TMax, T, U, V);
+    return intersectTriangle(O, D, World[Tri[0]], World[Tri[1]], World[Tri[2]],
+                             TMax, T, U, V);
   }
   // Affine transforms keep the ray parameter: t is the same in both spaces.
   Vec3 Oo = transformPoint(Inverse, O), Do = transformVector(Inverse, D);
@@ -432,10 +431,10 @@ bool checkMesh(const SceneObject &Obj, size_t K, std::vector<Diagnostic> &D) {
   }
   for (uint32_t I : M.Triangles)
     if (I >= Vertices) {
-      D.push_back(Diagnostic::error(
-          "", Where + ": triangle vertex index " + std::to_string(I) +
-                  " is out of range (" + std::to_string(Vertices) +
-                  " vertices)"));
+      D.push_back(
+          Diagnostic::error("", Where + ": triangle vertex index " +
+                                    std::to_string(I) + " is out of range (" +
+                                    std::to_string(Vertices) + " vertices)"));
       return false;
     }
   for (float P : M.Positions)
@@ -462,8 +461,8 @@ Vec3 hitNormal(const TraceContext &Ctx, const ShapeData &Shape) {
   }
   const uint32_t *Tri = &Shape.Mesh->Triangles[size_t(Ctx.BestPrim) * 3];
   Vec3 P0 = Shape.World[Tri[0]];
-  Vec3 Ng = normalize(cross(sub(Shape.World[Tri[1]], P0),
-                            sub(Shape.World[Tri[2]], P0)));
+  Vec3 Ng = normalize(
+      cross(sub(Shape.World[Tri[1]], P0), sub(Shape.World[Tri[2]], P0)));
   if (dot(Ng, Ctx.Dir) > 0)
     Ng = scale(Ng, -1);
   const std::vector<float> &Nv = Shape.Mesh->Normals;
@@ -593,10 +592,9 @@ Result<GBuffer> renderGBuffer(const Scene &S, int Width, int Height) {
   std::string EmbreeError;
   std::unique_ptr<RTCDeviceTy, DeviceDeleter> Device(rtcNewDevice(nullptr));
   if (!Device)
-    return Diagnostic::error("", "cannot create the Embree device (error " +
-                                     std::to_string(rtcGetDeviceError(
-                                         nullptr)) +
-                                     ")");
+    return Diagnostic::error(
+        "", "cannot create the Embree device (error " +
+                std::to_string(rtcGetDeviceError(nullptr)) + ")");
   rtcSetDeviceErrorFunction(Device.get(), errorCallback, &EmbreeError);
   std::unique_ptr<RTCSceneTy, SceneDeleter> Scn(rtcNewScene(Device.get()));
   if (!Scn)

@@ -64,8 +64,7 @@ std::string oiioError(const std::string &Specific) {
 }
 
 float decodeSRGB(float E) {
-  return E <= 0.04045f ? E / 12.92f
-                       : float(std::pow((E + 0.055) / 1.055, 2.4));
+  return E <= 0.04045f ? E / 12.92f : float(std::pow((E + 0.055) / 1.055, 2.4));
 }
 
 /// Opens Path for writing with Spec; on failure a diagnostic naming the file.
@@ -74,8 +73,8 @@ Status writeFile(const std::string &Path, const std::string &What,
                  const void *Data) {
   auto Out = OIIO::ImageOutput::create(Path);
   if (!Out)
-    return Diagnostic::error(Path, "cannot write " + What + ": " +
-                                       oiioError(""));
+    return Diagnostic::error(Path,
+                             "cannot write " + What + ": " + oiioError(""));
   if (!Out->open(Path, Spec))
     return Diagnostic::error(Path, "cannot write " + What + ": " +
                                        oiioError(Out->geterror()));
@@ -144,8 +143,8 @@ bool cameraFromViewInverse(const Mat4 &V, Vec3 &Eye, Vec3 &Right, Vec3 &Up,
   Eye = {V[2], V[6], V[10]};
   Right = normalize(Col0);
   Up = scale(normalize(Col1), -1);
-  Forward = normalize(sub(sub(Col3, scale(Right, dot(Col3, Right))),
-                          scale(Up, dot(Col3, Up))));
+  Forward = normalize(
+      sub(sub(Col3, scale(Right, dot(Col3, Right))), scale(Up, dot(Col3, Up))));
   // (right, up, forward) is a left-handed frame.
   return std::fabs(dot(Right, Up)) < 1e-9 && isFinite(Forward) &&
          length(Forward) > 0.5 && dot(cross(Right, Up), Forward) < 0;
@@ -171,8 +170,8 @@ int findChannel(const OIIO::ImageSpec &Spec,
           Ch.compare(Ch.size() - Suffix.size(), Suffix.size(), Suffix) == 0 &&
           lower(Ch).rfind("crypto", 0) != 0) {
         if (Found >= 0) {
-          Ambiguity = "channels '" + Spec.channelnames[Found] + "' and '" +
-                      Ch + "' both match";
+          Ambiguity = "channels '" + Spec.channelnames[Found] + "' and '" + Ch +
+                      "' both match";
           return -1;
         }
         Found = C;
@@ -185,7 +184,7 @@ int findChannel(const OIIO::ImageSpec &Spec,
 }
 
 std::string checkSize(const std::string &Path, int W, int H,
-                         std::vector<Diagnostic> &D) {
+                      std::vector<Diagnostic> &D) {
   std::string Message;
   if (!checkImageSize(W, H, Message))
     D.push_back(Diagnostic::error(Path, Message));
@@ -270,12 +269,11 @@ Status writeGBuffer(const std::string &Path, const GBuffer &G) {
   for (size_t P = 0; P < N; ++P)
     if (G.ObjectId[P] > G.Objects.size())
       return Diagnostic::error(
-          Path, "cannot write G-buffer: object id " +
-                    std::to_string(G.ObjectId[P]) + " at pixel (" +
-                    std::to_string(P % G.Width) + ", " +
-                    std::to_string(P / G.Width) +
-                    ") exceeds the object count " +
-                    std::to_string(G.Objects.size()));
+          Path,
+          "cannot write G-buffer: object id " + std::to_string(G.ObjectId[P]) +
+              " at pixel (" + std::to_string(P % G.Width) + ", " +
+              std::to_string(P / G.Width) + ") exceeds the object count " +
+              std::to_string(G.Objects.size()));
   if (G.Objects.size() > size_t(std::numeric_limits<int>::max()))
     return Diagnostic::error(Path, "cannot write G-buffer: too many objects");
 
@@ -315,10 +313,22 @@ Status writeGBuffer(const std::string &Path, const GBuffer &G) {
                           Up.X,      Up.Y,      Up.Z,      -dot(Up, Eye),
                           Forward.X, Forward.Y, Forward.Z, -dot(Forward, Eye),
                           0,         0,         0,         1};
-    Mat4 NdcFromScreen = {1.0 / G.Width, 0, 0, 0.5 / G.Width,
-                          0, 1.0 / G.Height, 0, 0.5 / G.Height,
-                          0, 0, 1, 0,
-                          0, 0, 0, 1};
+    Mat4 NdcFromScreen = {1.0 / G.Width,
+                          0,
+                          0,
+                          0.5 / G.Width,
+                          0,
+                          1.0 / G.Height,
+                          0,
+                          0.5 / G.Height,
+                          0,
+                          0,
+                          1,
+                          0,
+                          0,
+                          0,
+                          0,
+                          1};
     Mat4 WorldToNDC = multiply(NdcFromScreen, ScreenFromWorld);
     float W2C[16], W2N[16];
     Mat4 A = transpose(WorldToCamera), B = transpose(WorldToNDC);
@@ -335,12 +345,11 @@ Status writeGBuffer(const std::string &Path, const GBuffer &G) {
   std::vector<unsigned char> Data(N * Stride);
   for (size_t P = 0; P < N; ++P) {
     float D = G.Depth[P];
-    float Z = D > 0 ? float(1.0 / double(D))
-                    : std::numeric_limits<float>::infinity();
+    float Z =
+        D > 0 ? float(1.0 / double(D)) : std::numeric_limits<float>::infinity();
     float F[5] = {D, Z, G.NormalX[P], G.NormalY[P], G.NormalZ[P]};
     std::memcpy(&Data[P * Stride], F, sizeof F);
-    std::memcpy(&Data[P * Stride + sizeof F], &G.ObjectId[P],
-                sizeof(uint32_t));
+    std::memcpy(&Data[P * Stride + sizeof F], &G.ObjectId[P], sizeof(uint32_t));
   }
   return writeFile(Path, "G-buffer", Spec, OIIO::TypeDesc::UNKNOWN,
                    Data.data());
@@ -405,8 +414,8 @@ Result<GBuffer> readOurs(const std::string &Path, OIIO::ImageInput &In,
         Spec.find_attribute(Prefix + "eyePosition", OIIO::TypeUnknown, true);
     if (!EyeAttr || EyeAttr->type().basetype != OIIO::TypeDesc::DOUBLE ||
         EyeAttr->type().basevalues() != 3) {
-      fail("attribute " + Prefix + "eyePosition: " +
-           (EyeAttr ? "expected 3 doubles" : "missing"));
+      fail("attribute " + Prefix +
+           "eyePosition: " + (EyeAttr ? "expected 3 doubles" : "missing"));
     } else {
       const double *E = static_cast<const double *>(EyeAttr->data());
       O.EyePosition = {E[0], E[1], E[2]};
@@ -438,8 +447,7 @@ Result<GBuffer> readOurs(const std::string &Path, OIIO::ImageInput &In,
   std::vector<float> *Planes[4] = {&G.Depth, &G.NormalX, &G.NormalY,
                                    &G.NormalZ};
   for (int K = 0; K < 4; ++K)
-    if (!readChannel(In, Channels[K], OIIO::TypeDesc::FLOAT,
-                     Planes[K]->data()))
+    if (!readChannel(In, Channels[K], OIIO::TypeDesc::FLOAT, Planes[K]->data()))
       return Diagnostic::error(Path, std::string("channel '") + Names[K] +
                                          "': " + oiioError(In.geterror()));
   if (Spec.channelformat(Channels[4]) != OIIO::TypeDesc::UINT)
@@ -447,16 +455,15 @@ Result<GBuffer> readOurs(const std::string &Path, OIIO::ImageInput &In,
                                                "uint, got ") +
                                        Spec.channelformat(Channels[4]).c_str());
   if (!readChannel(In, Channels[4], OIIO::TypeDesc::UINT, G.ObjectId.data()))
-    return Diagnostic::error(Path, "channel 'objectId': " +
-                                       oiioError(In.geterror()));
+    return Diagnostic::error(Path,
+                             "channel 'objectId': " + oiioError(In.geterror()));
   for (size_t P = 0; P < G.pixelCount(); ++P)
     if (G.ObjectId[P] > G.Objects.size())
       return Diagnostic::error(
           Path, "channel 'objectId': id " + std::to_string(G.ObjectId[P]) +
                     " at pixel (" + std::to_string(P % G.Width) + ", " +
                     std::to_string(P / G.Width) +
-                    ") exceeds shaderjit:objectCount " +
-                    std::to_string(Count));
+                    ") exceeds shaderjit:objectCount " + std::to_string(Count));
   return G;
 }
 
@@ -476,8 +483,8 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
   int DepthCh = findChannel(Spec, {"depth"}, Ambiguity);
   if (DepthCh < 0 && Ambiguity.empty()) {
     Reciprocal = false;
-    DepthCh = findChannel(Spec, {"Z", "Depth.Z", "depth.Z", "Depth.V"},
-                          Ambiguity);
+    DepthCh =
+        findChannel(Spec, {"Z", "Depth.Z", "depth.Z", "Depth.V"}, Ambiguity);
   }
   if (DepthCh < 0)
     fail("no depth channel" +
@@ -591,8 +598,7 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
                                        "': " + oiioError(In.geterror()));
   std::vector<float> *Planes[3] = {&G.NormalX, &G.NormalY, &G.NormalZ};
   for (int C = 0; C < 3; ++C)
-    if (!readChannel(In, NormalCh[C], OIIO::TypeDesc::FLOAT,
-                     Planes[C]->data()))
+    if (!readChannel(In, NormalCh[C], OIIO::TypeDesc::FLOAT, Planes[C]->data()))
       return Diagnostic::error(Path, "channel '" +
                                          Spec.channelnames[NormalCh[C]] +
                                          "': " + oiioError(In.geterror()));
@@ -612,9 +618,9 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
       for (size_t Px = 0; Px < N; ++Px) {
         if (!(Ids[Px] >= 0 && Ids[Px] < float(MaxForeignObjects) + 1))
           return Diagnostic::error(
-              Path, "channel '" + Spec.channelnames[IdCh] +
-                        "': object id " + formatNumber(Ids[Px]) +
-                        " at pixel (" + std::to_string(Px % G.Width) + ", " +
+              Path, "channel '" + Spec.channelnames[IdCh] + "': object id " +
+                        formatNumber(Ids[Px]) + " at pixel (" +
+                        std::to_string(Px % G.Width) + ", " +
                         std::to_string(Px / G.Width) +
                         ") is not a non-negative integer");
         G.ObjectId[Px] = uint32_t(std::lround(Ids[Px]));
@@ -625,9 +631,9 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
     double V = Depth[Px];
     // Distances: non-positive, non-finite, and Blender's 1e10 background
     // are no surface.
-    double Dp = Reciprocal ? (std::isfinite(V) && V > 0 ? V : 0)
-                           : (std::isfinite(V) && V > 0 && V < 1e10 ? 1 / V
-                                                                    : 0);
+    double Dp = Reciprocal
+                    ? (std::isfinite(V) && V > 0 ? V : 0)
+                    : (std::isfinite(V) && V > 0 && V < 1e10 ? 1 / V : 0);
     if (IdCh < 0)
       G.ObjectId[Px] = Dp > 0 ? 1 : NoObject;
     if (G.ObjectId[Px] > MaxForeignObjects)
@@ -645,8 +651,8 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
     G.Depth[Px] = float(Dp);
     // Unit, facing the eye (assumed world-space, as renderers write them).
     int I = int(Px % G.Width), J = int(Px / G.Width);
-    Vec3 Dir = sub(transformPoint(ViewInverse, {double(I), double(J), 1.0}),
-                   Eye);
+    Vec3 Dir =
+        sub(transformPoint(ViewInverse, {double(I), double(J), 1.0}), Eye);
     Vec3 Nv = normalize(Vec3{G.NormalX[Px], G.NormalY[Px], G.NormalZ[Px]});
     if (!isFinite(Nv))
       Nv = {0, 0, 0};

@@ -171,11 +171,12 @@ void ObjParser::parseFace(std::string_view Rest) {
 
 Result<TriangleMesh> ObjParser::parse(std::istream &In) {
   static const char *const Ignored[] = {
-      "vt", "vp", "g", "o", "s", "usemtl", "mtllib", "l", "p",
-      "cstype", "deg", "bmat", "step", "curv", "curv2", "surf", "parm",
-      "trim", "hole", "scrv", "sp", "end", "con", "mg", "bevel", "c_interp",
-      "d_interp", "lod", "maplib", "usemap", "shadow_obj", "trace_obj",
-      "ctech", "stech"};
+      "vt",         "vp",        "g",        "o",      "s",      "usemtl",
+      "mtllib",     "l",         "p",        "cstype", "deg",    "bmat",
+      "step",       "curv",      "curv2",    "surf",   "parm",   "trim",
+      "hole",       "scrv",      "sp",       "end",    "con",    "mg",
+      "bevel",      "c_interp",  "d_interp", "lod",    "maplib", "usemap",
+      "shadow_obj", "trace_obj", "ctech",    "stech"};
   std::string Line;
   std::vector<double> Numbers;
   while (std::getline(In, Line)) {

@@ -23,8 +23,7 @@ inline Vec3 sub(Vec3 A, Vec3 B) { return {A.X - B.X, A.Y - B.Y, A.Z - B.Z}; }
 inline Vec3 scale(Vec3 A, double S) { return {A.X * S, A.Y * S, A.Z * S}; }
 inline double dot(Vec3 A, Vec3 B) { return A.X * B.X + A.Y * B.Y + A.Z * B.Z; }
 inline Vec3 cross(Vec3 A, Vec3 B) {
-  return {A.Y * B.Z - A.Z * B.Y, A.Z * B.X - A.X * B.Z,
-          A.X * B.Y - A.Y * B.X};
+  return {A.Y * B.Z - A.Z * B.Y, A.Z * B.X - A.X * B.Z, A.X * B.Y - A.Y * B.X};
 }
 inline double length(Vec3 A) { return std::sqrt(dot(A, A)); }
 inline Vec3 normalize(Vec3 A) {

@@ -17,9 +17,9 @@
 ///
 //===----------------------------------------------------------------------===//
 
+#include "shaderjit/Scene.h"
 #include "RenderInternal.h"
 #include "shaderjit/InputFile.h"
-#include "shaderjit/Scene.h"
 
 #include <nlohmann/json.hpp>
 
@@ -50,11 +50,9 @@ size_t editDistance(const std::string &A, const std::string &B) {
     Row[0] = I;
     for (size_t J = 1; J <= B.size(); ++J) {
       size_t Up = Row[J];
-      Row[J] = std::min({Row[J] + 1, Row[J - 1] + 1,
-                         Diag + (std::tolower(A[I - 1]) ==
-                                         std::tolower(B[J - 1])
-                                     ? 0
-                                     : 1)});
+      Row[J] = std::min(
+          {Row[J] + 1, Row[J - 1] + 1,
+           Diag + (std::tolower(A[I - 1]) == std::tolower(B[J - 1]) ? 0 : 1)});
       Diag = Up;
     }
   }
@@ -117,14 +115,22 @@ Mat4 rotation(Vec3 Axis, double Degrees) {
     C = std::cos(R);
   }
   double T = 1 - C;
-  return {T * U.X * U.X + C,       T * U.X * U.Y - S * U.Z,
-          T * U.X * U.Z + S * U.Y, 0,
-          T * U.X * U.Y + S * U.Z, T * U.Y * U.Y + C,
-          T * U.Y * U.Z - S * U.X, 0,
-          T * U.X * U.Z - S * U.Y, T * U.Y * U.Z + S * U.X,
-          T * U.Z * U.Z + C,       0,
-          0,                       0,
-          0,                       1};
+  return {T * U.X * U.X + C,
+          T * U.X * U.Y - S * U.Z,
+          T * U.X * U.Z + S * U.Y,
+          0,
+          T * U.X * U.Y + S * U.Z,
+          T * U.Y * U.Y + C,
+          T * U.Y * U.Z - S * U.X,
+          0,
+          T * U.X * U.Z - S * U.Y,
+          T * U.Y * U.Z + S * U.X,
+          T * U.Z * U.Z + C,
+          0,
+          0,
+          0,
+          0,
+          1};
 }
 
 /// Detects duplicate keys during parsing: nlohmann keeps the last one
@@ -280,11 +286,11 @@ bool SceneParser::getNumber(const json &J, const std::string &Path,
 bool SceneParser::getVec3(const json &J, const std::string &Path, Vec3 &Out) {
   if (!J.is_array() || J.size() != 3 || !J[0].is_number() ||
       !J[1].is_number() || !J[2].is_number()) {
-    error(Path, std::string("expected an array of 3 numbers, got ") +
-                    (J.is_array() ? "an array of " + std::to_string(J.size()) +
-                                        (J.size() == 3 ? " non-numbers"
-                                                       : " elements")
-                                  : typeName(J)));
+    error(Path,
+          std::string("expected an array of 3 numbers, got ") +
+              (J.is_array() ? "an array of " + std::to_string(J.size()) +
+                                  (J.size() == 3 ? " non-numbers" : " elements")
+                            : typeName(J)));
     return false;
   }
   Out = {J[0].get<double>(), J[1].get<double>(), J[2].get<double>()};
@@ -295,8 +301,7 @@ bool SceneParser::getVec3(const json &J, const std::string &Path, Vec3 &Out) {
   return true;
 }
 
-bool SceneParser::getSize(const json &J, const std::string &Path,
-                          double &Out) {
+bool SceneParser::getSize(const json &J, const std::string &Path, double &Out) {
   if (!J.is_number() || !std::isfinite(J.get<double>()) ||
       J.get<double>() != std::floor(J.get<double>()) || J.get<double>() <= 0) {
     error(Path, std::string("expected a positive integer, got ") +
@@ -471,10 +476,10 @@ bool SceneParser::parseTransformStep(const json &J, const std::string &Path,
       Got = render::isFinite(V);
     }
     if (!Got) {
-      error(Path + ".scale", std::string("expected a number or an array of "
-                                         "3 numbers, got ") +
-                                 (Sc.is_number() ? "a non-finite number"
-                                                 : typeName(Sc)));
+      error(Path + ".scale",
+            std::string("expected a number or an array of "
+                        "3 numbers, got ") +
+                (Sc.is_number() ? "a non-finite number" : typeName(Sc)));
       Ok = false;
     } else if (V.X == 0 || V.Y == 0 || V.Z == 0) {
       error(Path + ".scale",
@@ -498,8 +503,7 @@ bool SceneParser::parseTransform(const json &J, const std::string &Path,
     Mat4 M = identityMatrix();
     for (size_t K = 0; K < J.size(); ++K) {
       Mat4 Step;
-      if (parseTransformStep(J[K], Path + "[" + std::to_string(K) + "]",
-                             Step))
+      if (parseTransformStep(J[K], Path + "[" + std::to_string(K) + "]", Step))
         M = multiply(Step, M);
       else
         Ok = false;
@@ -577,20 +581,18 @@ bool SceneParser::parseObject(const json &J, const std::string &Path,
       error(Path + ".file", "missing required field (a mesh needs an OBJ "
                             "file)");
       Ok = false;
-    } else if (!J["file"].is_string() ||
-               J["file"].get<std::string>().empty()) {
-      error(Path + ".file", std::string("expected a file name, got ") +
-                                typeName(J["file"]));
+    } else if (!J["file"].is_string() || J["file"].get<std::string>().empty()) {
+      error(Path + ".file",
+            std::string("expected a file name, got ") + typeName(J["file"]));
       Ok = false;
     } else {
       std::string MeshPath = resolve(J["file"].get<std::string>());
       std::error_code Ec;
       std::ifstream Probe(MeshPath);
       if (!Probe || fs::is_directory(MeshPath, Ec)) {
-        error(Path + ".file",
-              "cannot read mesh '" + MeshPath + "': " +
-                  (Probe ? std::string("it is a directory")
-                         : std::string(std::strerror(errno))));
+        error(Path + ".file", "cannot read mesh '" + MeshPath + "': " +
+                                  (Probe ? std::string("it is a directory")
+                                         : std::string(std::strerror(errno))));
         Ok = false;
       } else {
         Result<TriangleMesh> Mesh = loadObj(MeshPath);
@@ -679,8 +681,7 @@ void lineColumn(const std::string &Text, size_t Byte, unsigned &Line,
     if (Text[End] == '"') {
       size_t Open = Text.rfind('"', End - 1);
       // An escaped quote inside the string is rare enough to ignore here.
-      if (Open != std::string::npos &&
-          Text.find('\n', Open) >= End)
+      if (Open != std::string::npos && Text.find('\n', Open) >= End)
         End = Open;
     } else if (isWordChar(Text[End])) {
       while (End > 0 && isWordChar(Text[End - 1]))
@@ -713,8 +714,8 @@ Result<Scene> SceneParser::parse(const std::string &Text) {
     // nlohmann's message repeats the position; keep only its explanation.
     std::string What = E.what();
     size_t Colon = What.find("column ");
-    Colon = Colon == std::string::npos ? What.find("] ")
-                                       : What.find(": ", Colon);
+    Colon =
+        Colon == std::string::npos ? What.find("] ") : What.find(": ", Colon);
     if (Colon != std::string::npos)
       What = What.substr(Colon + 2);
     return Diagnostic::error(File, "invalid JSON: " + What, Line, Column);

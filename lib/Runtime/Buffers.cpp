@@ -32,22 +32,21 @@ void scatterColours(const PixelSpan &Span, const ColourPlanes &C, int Width,
   (void)Width;
   bool Double = !C.R.empty() || C.Rf.empty();
   // Span pixels are distinct, so chunks write disjoint pixels.
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, Span.size(), 32768),
-      [&](const tbb::blocked_range<size_t> &Chunk) {
-        for (size_t K = Chunk.begin(); K != Chunk.end(); ++K) {
-          float *Px = &RGB[size_t(Span.PixelIndex[K]) * 3];
-          if (Double) {
-            Px[0] = float(C.R[K]);
-            Px[1] = float(C.G[K]);
-            Px[2] = float(C.B[K]);
-          } else {
-            Px[0] = C.Rf[K];
-            Px[1] = C.Gf[K];
-            Px[2] = C.Bf[K];
-          }
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, Span.size(), 32768),
+                    [&](const tbb::blocked_range<size_t> &Chunk) {
+                      for (size_t K = Chunk.begin(); K != Chunk.end(); ++K) {
+                        float *Px = &RGB[size_t(Span.PixelIndex[K]) * 3];
+                        if (Double) {
+                          Px[0] = float(C.R[K]);
+                          Px[1] = float(C.G[K]);
+                          Px[2] = float(C.B[K]);
+                        } else {
+                          Px[0] = C.Rf[K];
+                          Px[1] = C.Gf[K];
+                          Px[2] = C.Bf[K];
+                        }
+                      }
+                    });
 }
 
 } // namespace shaderjit

@@ -1,4 +1,5 @@
-//===- Check.cpp - The specialization invariant, checked -------------------===//
+//===- Check.cpp - The specialization invariant, checked
+//-------------------===//
 
 #include "shaderjit/Check.h"
 

@@ -1,4 +1,5 @@
-//===- Engine.cpp - Specializations on demand, cached in memory and on disk ===//
+//===- Engine.cpp - Specializations on demand, cached in memory and on disk
+//===//
 ///
 /// \file
 /// Engine::specialize:
@@ -16,8 +17,8 @@
 ///
 //===----------------------------------------------------------------------===//
 
-#include "Runtime/SpecializationImpl.h"
 #include "shaderjit/Engine.h"
+#include "Runtime/SpecializationImpl.h"
 
 #include "llvm/Config/llvm-config.h"
 #include "llvm/Support/xxhash.h"
@@ -166,8 +167,8 @@ struct Engine::Impl {
 Engine::Engine(EngineOptions Options) : P(std::make_unique<Impl>()) {
   P->Options = std::move(Options);
   if (P->Options.DiskCache)
-    P->Dir = P->Options.CacheDir.empty() ? defaultCacheDir()
-                                         : P->Options.CacheDir;
+    P->Dir =
+        P->Options.CacheDir.empty() ? defaultCacheDir() : P->Options.CacheDir;
 }
 
 Engine::~Engine() = default;
@@ -293,9 +294,9 @@ Engine::specialize(const Shader &S, const std::vector<std::string> &Params,
     return shaderjit::specialize(S, Params, Options);
   for (const std::string &N : Params)
     if (S.findParam(N) < 0)
-      return Diagnostic::error(S.fileName(), "shader '" + S.name() +
-                                                 "' has no control parameter '" +
-                                                 N + "'");
+      return Diagnostic::error(S.fileName(),
+                               "shader '" + S.name() +
+                                   "' has no control parameter '" + N + "'");
   if (Params.empty())
     return Diagnostic::error(S.fileName(),
                              "specialize on at least one control parameter");
@@ -328,8 +329,7 @@ Engine::specialize(const Shader &S, const std::vector<std::string> &Params,
       P->Specializations.erase(Key);
   }
   if (Out && !FromDisk && !Path.empty())
-    P->storeToDisk(Key, Path,
-                   static_cast<const JITSpecialization &>(**Out));
+    P->storeToDisk(Key, Path, static_cast<const JITSpecialization &>(**Out));
   Promise.set_value(Out);
   return Out;
 }

@@ -66,8 +66,7 @@ Diagnostic budgetExceeded(const std::string &Shader) {
 Status checkUniforms(const std::vector<double> &Uniforms, unsigned NumParams,
                      const std::string &Shader) {
   if (Uniforms.size() != shadeabi::NumGeometryUniforms + NumParams)
-    return Diagnostic::error(Shader, "expected " +
-                                         std::to_string(NumParams) +
+    return Diagnostic::error(Shader, "expected " + std::to_string(NumParams) +
                                          " parameter values in the uniform "
                                          "block");
   return Ok{};
@@ -127,8 +126,8 @@ compileOriginal(const Shader &S, const KernelConfig &Config) {
   Opts.Mode = Config.Fast ? MathMode::Fast : MathMode::Exact;
   Opts.DoubleOutput = Config.DoubleOutput;
   buildKernel(**M, *Shade, "sj.original", KernelKind::Original, 0, Opts);
-  auto Code =
-      Engine->compile(std::move(*M), std::move(Ctx), {"sj.original"}, Opts.Mode);
+  auto Code = Engine->compile(std::move(*M), std::move(Ctx), {"sj.original"},
+                              Opts.Mode);
   if (!Code)
     return Fail(Code.takeError());
   SpecializeTimings T;

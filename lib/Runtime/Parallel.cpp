@@ -42,8 +42,7 @@ bool runParallel(KernelFn Fn, KernelArgs Args, size_t N) {
                       // After one chunk hit the budget, the rest would too.
                       if (__atomic_load_n(&Stopped, __ATOMIC_RELAXED))
                         return;
-                      runChunk(Fn, &Args, int64_t(R.begin()),
-                               int64_t(R.end()));
+                      runChunk(Fn, &Args, int64_t(R.begin()), int64_t(R.end()));
                     });
   return Stopped == 0;
 }

@@ -1,4 +1,5 @@
-//===- Runtime/SpecializationImpl.h - A JIT-compiled specialization -*- C++ -*-===//
+//===- Runtime/SpecializationImpl.h - A JIT-compiled specialization -*- C++
+//-*-===//
 ///
 /// \file
 /// The Specialization the engine hands out: compiled loader and reader

@@ -23,8 +23,8 @@
 #include "Frontend/ShadeABI.h"
 #include "JIT/JIT.h"
 #include "Runtime/KernelRun.h"
-#include "Runtime/SpecializationImpl.h"
 #include "Runtime/Parallel.h"
+#include "Runtime/SpecializationImpl.h"
 #include "Transforms/Passes.h"
 #include "Transforms/Reassociate.h"
 #include "Transforms/SplitShader.h"
@@ -158,11 +158,11 @@ Result<CacheBuffer> Specialization::tryAllocateCache(size_t N) const {
   size_t PerPixel = info().BytesPerPixel;
   if (PerPixel && N > maxCacheBytes() / PerPixel)
     return Diagnostic::error(
-        "<cache>", "the cache for " + std::to_string(N) + " pixels would need " +
-                       std::to_string((N * double(PerPixel)) / (1 << 20)) +
-                       " MiB (" + std::to_string(PerPixel) +
-                       " bytes per pixel); the limit is " +
-                       std::to_string(maxCacheBytes() >> 20) + " MiB");
+        "<cache>",
+        "the cache for " + std::to_string(N) + " pixels would need " +
+            std::to_string((N * double(PerPixel)) / (1 << 20)) + " MiB (" +
+            std::to_string(PerPixel) + " bytes per pixel); the limit is " +
+            std::to_string(maxCacheBytes() >> 20) + " MiB");
   CacheBuffer C;
   C.Pixels = N;
   for (const CacheSlotInfo &Slot : info().Slots) {
@@ -234,8 +234,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       snprintf(Buf, sizeof(Buf),
                "the reader would cost %.0f%% of the original shader "
                "(estimated), too little saving to read a %u-byte cache",
-               100 * ReaderCost / OriginalCost,
-               Split->Layout.bytesPerPixel());
+               100 * ReaderCost / OriginalCost, Split->Layout.bytesPerPixel());
       Info.ReaderIsOriginal = true;
       Info.Reason = Buf;
       if (Options.KeepIR) {
@@ -271,9 +270,9 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       Info.LoaderIR = printFunction(*Split->Loader);
       Info.ReaderIR = printFunction(*Split->Reader);
     }
-    for (unsigned K : {shadeabi::ArgI, shadeabi::ArgJ, shadeabi::ArgNormal,
-                       shadeabi::ArgNormal + 1, shadeabi::ArgNormal + 2,
-                       shadeabi::ArgDepth})
+    for (unsigned K :
+         {shadeabi::ArgI, shadeabi::ArgJ, shadeabi::ArgNormal,
+          shadeabi::ArgNormal + 1, shadeabi::ArgNormal + 2, shadeabi::ArgDepth})
       if (!Split->Reader->getArg(K)->use_empty())
         Info.ReaderInputBytes += 4;
     unsigned NumPlanes = Split->Layout.Planes.size();

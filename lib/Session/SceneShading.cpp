@@ -52,7 +52,8 @@ prepareShading(const Scene &S, const std::vector<std::string> &Overrides) {
     if (Eq == std::string::npos || Dot == std::string::npos || Dot == 0)
       return Diagnostic::error("--set", "expected OBJECT.PARAM=VALUE, got '" +
                                             Set + "'");
-    std::string Obj = Set.substr(0, Dot), Param = Set.substr(Dot + 1, Eq - Dot - 1);
+    std::string Obj = Set.substr(0, Dot),
+                Param = Set.substr(Dot + 1, Eq - Dot - 1);
     std::string Text = Set.substr(Eq + 1);
     char *End = nullptr;
     errno = 0;
@@ -60,17 +61,17 @@ prepareShading(const Scene &S, const std::vector<std::string> &Overrides) {
     if (Text.empty() || *End != '\0' || errno == ERANGE || !std::isfinite(V))
       return Diagnostic::error("--set", "'" + Text + "' in '" + Set +
                                             "' is not a finite number");
-    auto OIt = std::find_if(Out.begin(), Out.end(),
-                            [&](const ObjectShading &O) { return O.Name == Obj; });
+    auto OIt =
+        std::find_if(Out.begin(), Out.end(),
+                     [&](const ObjectShading &O) { return O.Name == Obj; });
     if (OIt == Out.end())
       return Diagnostic::error("--set", "no object named '" + Obj + "' in '" +
                                             Set + "'");
     int K = OIt->Program->findParam(Param);
     if (K < 0)
-      return Diagnostic::error("--set", "shader '" + OIt->Program->name() +
-                                            "' of object '" + Obj +
-                                            "' has no parameter '" + Param +
-                                            "'");
+      return Diagnostic::error(
+          "--set", "shader '" + OIt->Program->name() + "' of object '" + Obj +
+                       "' has no parameter '" + Param + "'");
     OIt->Params[K] = V;
   }
   for (const ObjectShading &O : Out) {
@@ -86,12 +87,10 @@ Result<Image> shadeOriginal(
     const KernelConfig &Config,
     const std::function<void(size_t, const std::string &)> &Progress) {
   if (Objects.size() != G.Objects.size())
-    return Diagnostic::error("<g-buffer>",
-                             "the G-buffer has " +
-                                 std::to_string(G.Objects.size()) +
-                                 " objects but " +
-                                 std::to_string(Objects.size()) +
-                                 " are shaded");
+    return Diagnostic::error(
+        "<g-buffer>", "the G-buffer has " + std::to_string(G.Objects.size()) +
+                          " objects but " + std::to_string(Objects.size()) +
+                          " are shaded");
   Image Img(G.Width, G.Height);
   std::map<const Shader *, std::shared_ptr<const OriginalKernel>> Kernels;
   for (size_t K = 0; K < Objects.size(); ++K) {

@@ -140,11 +140,10 @@ int Session::objectAt(int I, int J) const {
 
 Status Session::renderAll() {
   if (P->Objects.size() != P->G.Objects.size())
-    return Diagnostic::error("<session>", "the G-buffer has " +
-                                              std::to_string(P->G.Objects.size()) +
-                                              " objects but " +
-                                              std::to_string(P->Objects.size()) +
-                                              " are shaded");
+    return Diagnostic::error(
+        "<session>", "the G-buffer has " + std::to_string(P->G.Objects.size()) +
+                         " objects but " + std::to_string(P->Objects.size()) +
+                         " are shaded");
   for (size_t K = 0; K < P->Objects.size(); ++K) {
     auto Kernel = P->E.original(*P->Objects[K].Program, P->Options.Kernel);
     if (!Kernel)
@@ -162,10 +161,9 @@ Status Session::renderAll() {
 
 Status Session::selectObject(size_t Index) {
   if (Index >= P->Objects.size())
-    return Diagnostic::error("<session>", "no object " + std::to_string(Index) +
-                                              " (the scene has " +
-                                              std::to_string(P->Objects.size()) +
-                                              ")");
+    return Diagnostic::error(
+        "<session>", "no object " + std::to_string(Index) + " (the scene has " +
+                         std::to_string(P->Objects.size()) + ")");
   if (P->Pending.valid())
     P->Pending.wait();
   P->Selected = Index;
@@ -191,9 +189,9 @@ Status Session::selectParams(const std::vector<std::string> &Params) {
   const Shader &S = *P->Objects[P->Selected].Program;
   for (const std::string &N : Params)
     if (S.findParam(N) < 0)
-      return Diagnostic::error(S.fileName(), "shader '" + S.name() +
-                                                 "' has no control parameter '" +
-                                                 N + "'");
+      return Diagnostic::error(S.fileName(),
+                               "shader '" + S.name() +
+                                   "' has no control parameter '" + N + "'");
   if (Params.empty())
     return Diagnostic::error(S.fileName(),
                              "select at least one control parameter");
@@ -228,8 +226,8 @@ Status Session::selectParams(const std::vector<std::string> &Params) {
 Status Session::Impl::poll(bool Wait) {
   if (Spec || !Pending.valid())
     return Ok{};
-  if (!Wait && Pending.wait_for(std::chrono::seconds(0)) !=
-                   std::future_status::ready)
+  if (!Wait &&
+      Pending.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return Ok{};
   auto R = Pending.get();
   Pending = {};
@@ -274,7 +272,7 @@ Status Session::Impl::shadeSelected() {
     F.RanLoader = true;
     CacheStale = false;
   } else if (Spec && (Measuring ? Timing.Reader.size() <= Timing.Original.size()
-                                 : !Timing.originalFaster())) {
+                                : !Timing.originalFaster())) {
     // The reader writes its channels into the loader's planes.
     if (Status Run = Spec->runReader(Span, U, Cache, C); !Run)
       return Run;
@@ -292,7 +290,8 @@ Status Session::Impl::shadeSelected() {
     F.ShadeSeconds = secondsSince(T0);
     if (Spec) {
       // The same colours as the reader's: the loader's planes stay valid.
-      F.Source = Measuring ? FrameSource::Measuring : FrameSource::OriginalFaster;
+      F.Source =
+          Measuring ? FrameSource::Measuring : FrameSource::OriginalFaster;
       if (Measuring)
         Timing.Original.push_back(F.ShadeSeconds);
     }

@@ -57,11 +57,11 @@ CacheLayout computeCacheLayout(const CachingInfo &CI) {
     return L;
   const DataLayout &DL = Values.front()->getModule()->getDataLayout();
   auto Bytes = [&](Instruction *V) {
-    return unsigned(DL.getTypeStoreSize(CacheLayout::storageType(V->getType())));
+    return unsigned(
+        DL.getTypeStoreSize(CacheLayout::storageType(V->getType())));
   };
-  std::stable_sort(Values.begin(), Values.end(), [&](auto *A, auto *B) {
-    return Bytes(A) > Bytes(B);
-  });
+  std::stable_sort(Values.begin(), Values.end(),
+                   [&](auto *A, auto *B) { return Bytes(A) > Bytes(B); });
   auto Exclusive = [&](Instruction *A, Instruction *B) {
     BasicBlock *BA = CI.storeBlock(A), *BB = CI.storeBlock(B);
     return BA != BB && !isPotentiallyReachable(BA, BB) &&

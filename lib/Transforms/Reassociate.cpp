@@ -81,7 +81,8 @@ int collect(Instruction *N, function_ref<bool(Value *)> IsDependent,
     else if (IsDependent(Op))
       T.Dependent.push_back(Op), Sub = -1;
     else
-      T.Independent.push_back(Op), Sub = 1, T.Varying += Varying.isDependent(Op);
+      T.Independent.push_back(Op), Sub = 1,
+                                   T.Varying += Varying.isDependent(Op);
     Indep = Indep < 0 || Sub < 0 ? -1 : Indep + Sub;
   }
   if (Indep > 0)
@@ -133,8 +134,7 @@ bool regroup(Function &F, FunctionAnalysisManager &FAM) {
     IRBuilder<> B(Root);
     B.setFastMathFlags(Root->getFastMathFlags());
     B.SetCurrentDebugLocation(Root->getDebugLoc());
-    T.Dependent.insert(T.Dependent.begin(),
-                       combine(B, Root, T.Independent));
+    T.Dependent.insert(T.Dependent.begin(), combine(B, Root, T.Independent));
     Value *New = combine(B, Root, T.Dependent, &Rebuilt);
     Root->replaceAllUsesWith(New);
     RecursivelyDeleteTriviallyDeadInstructions(Root);
@@ -166,7 +166,8 @@ void replaceBody(Function &Dst, Function &Src) {
 bool reassociateForCaching(Function &F, FunctionAnalysisManager &FAM) {
   ValueToValueMapTy VMap;
   Function *Copy = CloneFunction(&F, VMap);
-  bool Smaller = regroup(*Copy, FAM) && cacheBytes(*Copy, FAM) < cacheBytes(F, FAM);
+  bool Smaller =
+      regroup(*Copy, FAM) && cacheBytes(*Copy, FAM) < cacheBytes(F, FAM);
   FAM.clear(*Copy, Copy->getName());
   if (!Smaller) {
     Copy->eraseFromParent();

@@ -34,9 +34,9 @@
 
 #include "llvm/Analysis/LoopInfo.h"
 #include "llvm/IR/CFG.h"
+#include "llvm/IR/Dominators.h"
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/InstIterator.h"
-#include "llvm/IR/Dominators.h"
 #include "llvm/IR/Instructions.h"
 #include "llvm/IR/IntrinsicInst.h"
 #include "llvm/IR/Module.h"
@@ -223,8 +223,7 @@ struct CloneGuard {
 };
 
 Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
-                                 const CacheLayout &Layout,
-                                 const Twine &Name) {
+                                 const CacheLayout &Layout, const Twine &Name) {
   Clone C;
   cloneWithPlanes(F, Name, C);
   CloneGuard Guard{C.NF};
@@ -248,7 +247,8 @@ Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
     } else {
       Instruction *VC = C.get(V);
       if (isa<PHINode>(VC))
-        B.SetInsertPoint(VC->getParent(), VC->getParent()->getFirstInsertionPt());
+        B.SetInsertPoint(VC->getParent(),
+                         VC->getParent()->getFirstInsertionPt());
       else
         B.SetInsertPoint(VC->getNextNode());
       Stored = VC;
@@ -282,8 +282,7 @@ void returnDependentChannels(const CachingInfo &CI, Clone &C) {
 }
 
 Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
-                                 const CacheLayout &Layout,
-                                 const Twine &Name) {
+                                 const CacheLayout &Layout, const Twine &Name) {
   const ParamDependence &Deps = CI.dependence();
   Clone C;
   cloneWithPlanes(F, Name, C);

@@ -132,8 +132,7 @@ public:
     return Sp.runLoader(Span, U, Cache, Out);
   }
   Status runReader(const PixelSpan &Span, const std::vector<double> &U,
-                   const CacheBuffer &Cache,
-                   ColourPlanes &Out) const override {
+                   const CacheBuffer &Cache, ColourPlanes &Out) const override {
     CurrentPhase = "reader";
     Status St = Sp.runReader(Span, U, Cache, Out);
     if (St && Corrupt)
@@ -187,8 +186,8 @@ CaseResult runCase(const Shader &S, const OriginalKernel &Orig,
   Res.Reason = (*Spec)->info().Reason;
   Res.CacheBytes = (*Spec)->info().BytesPerPixel;
   Res.CacheSlots = unsigned((*Spec)->info().Slots.size());
-  ObservedSpecialization Sp(
-      **Spec, InjectFault && S.source().find("noise(") != std::string::npos);
+  ObservedSpecialization Sp(**Spec, InjectFault && S.source().find("noise(") !=
+                                                       std::string::npos);
   ObservedOriginal O(Orig);
   for (size_t Obj = 0; Obj < F.Spans.size(); ++Obj) {
     const PixelSpan &Span = F.Spans[Obj];
@@ -324,8 +323,8 @@ std::string formatCase(const TestCase &C, const std::vector<ParamInfo> &Params,
   return S;
 }
 
-bool parseCase(const std::string &Source, TestCase &C, int &Width,
-               int &Height, std::string &Error) {
+bool parseCase(const std::string &Source, TestCase &C, int &Width, int &Height,
+               std::string &Error) {
   C = TestCase();
   Width = Height = 0;
   std::istringstream In(Source);

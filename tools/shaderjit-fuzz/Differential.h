@@ -8,7 +8,8 @@
 /// place, on every object's pixels of a small G-buffer, and compare each
 /// frame's double colour planes bit for bit (so NaNs compare by bit
 /// pattern) with the unspecialized shader run with the same values
-/// (docs/specialization.md). Cases are written into and read back from a comment header
+/// (docs/specialization.md). Cases are written into and read back from a
+/// comment header
 /// (`@fuzz` lines) so that a saved shader replays exactly.
 ///
 //===----------------------------------------------------------------------===//
@@ -48,9 +49,9 @@ Result<Fixture> makeFixture(int Width, int Height);
 
 /// One differential test of a shader.
 struct TestCase {
-  std::vector<std::string> Set;         ///< the parameter set P
-  std::vector<double> V0;               ///< all control parameters: loader
-  std::vector<std::vector<double>> V1;  ///< all control parameters: readers
+  std::vector<std::string> Set;        ///< the parameter set P
+  std::vector<double> V0;              ///< all control parameters: loader
+  std::vector<std::vector<double>> V1; ///< all control parameters: readers
 };
 
 /// A random value of P within its range (an endpoint one time in ten; ints
@@ -64,23 +65,23 @@ TestCase makeCase(const Shader &S, const std::vector<std::string> &Set,
 
 enum class Verdict {
   Pass,
-  Mismatch,         ///< a frame's colours differ from the original's
-  SpecializeError,  ///< specialize() returned diagnostics
-  OriginalError,    ///< compileOriginal() returned diagnostics
-  RunError,         ///< a kernel run failed (iteration budget, cache size)
+  Mismatch,        ///< a frame's colours differ from the original's
+  SpecializeError, ///< specialize() returned diagnostics
+  OriginalError,   ///< compileOriginal() returned diagnostics
+  RunError,        ///< a kernel run failed (iteration budget, cache size)
 };
 
 const char *verdictName(Verdict V);
 
 /// The first difference found.
 struct MismatchInfo {
-  size_t Object = 0;       ///< index into Fixture::Spans
+  size_t Object = 0; ///< index into Fixture::Spans
   std::string ObjectName;
-  bool Loader = false;     ///< the loader's own frame (at TestCase::V0)
-  size_t Reader = 0;       ///< else: index into TestCase::V1
-  size_t Pixels = 0;       ///< of the object
-  size_t Differing = 0;    ///< pixels of the object with a differing colour
-  size_t FirstPixel = 0;   ///< index in the span
+  bool Loader = false;   ///< the loader's own frame (at TestCase::V0)
+  size_t Reader = 0;     ///< else: index into TestCase::V1
+  size_t Pixels = 0;     ///< of the object
+  size_t Differing = 0;  ///< pixels of the object with a differing colour
+  size_t FirstPixel = 0; ///< index in the span
   int I = 0, J = 0;
   double Want[3] = {0, 0, 0}, Got[3] = {0, 0, 0};
   /// Every differing component is NaN on both sides (a payload or sign
@@ -90,12 +91,12 @@ struct MismatchInfo {
 
 struct CaseResult {
   Verdict V = Verdict::Pass;
-  std::string Message;      ///< diagnostics, or the mismatch in words
+  std::string Message; ///< diagnostics, or the mismatch in words
   MismatchInfo First;
   uint64_t Comparisons = 0; ///< pixels compared (three doubles each)
   bool Unspecialized = false;
-  std::string Reason;       ///< why, when Unspecialized
-  unsigned CacheBytes = 0;      ///< SpecializationInfo::BytesPerPixel
+  std::string Reason;      ///< why, when Unspecialized
+  unsigned CacheBytes = 0; ///< SpecializationInfo::BytesPerPixel
   unsigned CacheSlots = 0;
   double SpecializeSeconds = 0; ///< specialize() itself
   double RunSeconds = 0;        ///< loaders, readers and originals
@@ -124,8 +125,8 @@ std::string formatCase(const TestCase &C, const std::vector<ParamInfo> &Params,
                        int Width, int Height);
 /// Reads the `@fuzz` lines back from a saved shader; false when it has none
 /// or they are malformed (Error says why).
-bool parseCase(const std::string &Source, TestCase &C, int &Width,
-               int &Height, std::string &Error);
+bool parseCase(const std::string &Source, TestCase &C, int &Width, int &Height,
+               std::string &Error);
 
 /// The parameter values in words: "p0=1.5 p1=3".
 std::string formatValues(const std::vector<ParamInfo> &Params,

@@ -12,8 +12,8 @@
 #include "Reducer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 
 namespace shaderjit {
 namespace fuzz {
@@ -138,8 +138,8 @@ bool loopsTerminate(const std::vector<std::string> &Lines) {
       if (O.IsWhile || O.IsDo) {
         bool Stepped = false;
         for (const std::string &C : O.Counters)
-          Stepped = Stepped ||
-                    std::find(O.Steps.begin(), O.Steps.end(), C) != O.Steps.end();
+          Stepped = Stepped || std::find(O.Steps.begin(), O.Steps.end(), C) !=
+                                   O.Steps.end();
         if (!Stepped)
           return false;
       }
@@ -339,18 +339,19 @@ private:
 
 } // namespace
 
-std::string reduceSource(const std::string &Source,
-                         const std::function<bool(const std::string &)> &StillFails,
-                         const ReduceOptions &Options, ReduceStats *Stats) {
+std::string
+reduceSource(const std::string &Source,
+             const std::function<bool(const std::string &)> &StillFails,
+             const ReduceOptions &Options, ReduceStats *Stats) {
   ReduceStats Local;
   ReduceStats &St = Stats ? *Stats : Local;
   auto T0 = std::chrono::steady_clock::now();
   St.LinesBefore = unsigned(splitLines(Source).size());
   std::string Out = Reduction(Source, StillFails, Options, St).run();
   St.LinesAfter = unsigned(splitLines(Out).size());
-  St.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                             T0)
-                   .count();
+  St.Seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+          .count();
   return Out;
 }
 

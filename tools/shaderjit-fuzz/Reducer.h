@@ -30,8 +30,8 @@ struct ReduceOptions {
 };
 
 struct ReduceStats {
-  unsigned Tests = 0;       ///< predicate runs
-  unsigned Refused = 0;     ///< candidates refused as possibly non-terminating
+  unsigned Tests = 0;   ///< predicate runs
+  unsigned Refused = 0; ///< candidates refused as possibly non-terminating
   unsigned LinesBefore = 0, LinesAfter = 0;
   double Seconds = 0;
 };
@@ -45,10 +45,10 @@ bool loopsTerminate(const std::vector<std::string> &Lines);
 
 /// The smallest Source (by the strategy above) for which StillFails holds;
 /// StillFails(Source) must hold on entry.
-std::string reduceSource(const std::string &Source,
-                         const std::function<bool(const std::string &)> &StillFails,
-                         const ReduceOptions &Options = {},
-                         ReduceStats *Stats = nullptr);
+std::string
+reduceSource(const std::string &Source,
+             const std::function<bool(const std::string &)> &StillFails,
+             const ReduceOptions &Options = {}, ReduceStats *Stats = nullptr);
 
 } // namespace fuzz
 } // namespace shaderjit

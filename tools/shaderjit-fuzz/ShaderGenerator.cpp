@@ -46,10 +46,10 @@ constexpr int64_t IntVarMax = 999;
 struct Var {
   std::string Name;
   Ty Type = Ty::Double;
-  int64_t Bound = 0;       ///< ints: the largest magnitude it can hold
+  int64_t Bound = 0; ///< ints: the largest magnitude it can hold
   bool Assignable = true;
-  bool Control = false;    ///< a control parameter
-  bool TopLevel = false;   ///< declared at the shader body's top level
+  bool Control = false;  ///< a control parameter
+  bool TopLevel = false; ///< declared at the shader body's top level
 };
 
 struct IntExpr {
@@ -100,8 +100,8 @@ const char *typeName(Ty T) {
 class Generator {
 public:
   Generator(uint64_t Seed, const GeneratorOptions &Options)
-      : R(Seed * 0x2545f4914f6cdd1dULL + 0x1234567), Opts(Options),
-        Seed(Seed) {}
+      : R(Seed * 0x2545f4914f6cdd1dULL + 0x1234567), Opts(Options), Seed(Seed) {
+  }
 
   GeneratedShader run();
 
@@ -126,8 +126,16 @@ private:
   /// Swarm testing (Groce et al., ISSTA 2012): each shader weights the
   /// statement kinds differently and leaves some expression families out,
   /// so that the shaders differ in kind, not only in detail.
-  enum StmtKind { SDecl, SAssign, SIf, SLoop, SExit, SOutput, SHelperReturn,
-                  NumStmtKinds };
+  enum StmtKind {
+    SDecl,
+    SAssign,
+    SIf,
+    SLoop,
+    SExit,
+    SOutput,
+    SHelperReturn,
+    NumStmtKinds
+  };
   unsigned Weights[NumStmtKinds] = {28, 28, 18, 14, 4, 2, 3};
   bool NoNoise = false, NoTranscendental = false, NoVecOps = false,
        NoTernary = false, NoShaping = false;
@@ -158,8 +166,7 @@ private:
     return ((Case == 18 || Case == 19) && NoNoise) ||
            (((Case >= 8 && Case <= 12) || Case == 24) && NoTranscendental) ||
            ((Case == 20 || Case == 21) && NoVecOps) ||
-           (Case == 22 && NoTernary) ||
-           (Case >= 14 && Case <= 17 && NoShaping);
+           (Case == 22 && NoTernary) || (Case >= 14 && Case <= 17 && NoShaping);
   }
 
   //===--- Output and scopes ---------------------------------------------===//
@@ -391,8 +398,8 @@ private:
     if (R.chance(80))
       if (const Var *V = pick(Ty::Vec))
         return V->Name;
-    return "vec(" + fmtDouble(smallDouble()) + ", " +
-           fmtDouble(smallDouble()) + ", " + fmtDouble(smallDouble()) + ")";
+    return "vec(" + fmtDouble(smallDouble()) + ", " + fmtDouble(smallDouble()) +
+           ", " + fmtDouble(smallDouble()) + ")";
   }
 
   std::string genVec(unsigned D) {
@@ -518,8 +525,10 @@ private:
     Ty T = randomType();
     Var V;
     V.Type = T;
-    V.Name = fresh(T == Ty::Int ? "n" : T == Ty::Bool ? "b"
-                   : T == Ty::Vec ? "v" : "d");
+    V.Name = fresh(T == Ty::Int    ? "n"
+                   : T == Ty::Bool ? "b"
+                   : T == Ty::Vec  ? "v"
+                                   : "d");
     V.Bound = IntVarMax;
     std::string Init = genExpr(T, exprDepth());
     line(std::string(T == Ty::Double && R.chance(20) ? "Flt" : typeName(T)) +
@@ -643,9 +652,9 @@ private:
     if (Kind <= 1) {
       // for loops: the counter changes in the header only.
       Counter.Name = fresh("k");
-      std::string Step = R.chance(50) ? Counter.Name + " = " + Counter.Name +
-                                            " + 1"
-                                      : Counter.Name + "++";
+      std::string Step = R.chance(50)
+                             ? Counter.Name + " = " + Counter.Name + " + 1"
+                             : Counter.Name + "++";
       if (Kind == 0) {
         line("int " + Counter.Name + " = 0;");
         declare(Counter);
@@ -902,8 +911,7 @@ GeneratedShader Generator::run() {
   };
   StdDecl("world_position", "trans_vector(view_inverse, vec(i, j, depth))");
   if (R.chance(70))
-    StdDecl("object_position",
-            "trans_vector(model_inverse, world_position)");
+    StdDecl("object_position", "trans_vector(model_inverse, world_position)");
   if (R.chance(30))
     StdDecl("shade_position", "trans_vector(shade_inverse, world_position)");
   if (R.chance(60))
@@ -913,12 +921,12 @@ GeneratedShader Generator::run() {
   EarlyExitsLeft = unsigned(R.range(0, 2));
   // Now and then a big one.
   unsigned Scale = Opts.Swarm && R.chance(15) ? 2 : 1;
-  StmtBudget = int(R.range(Opts.MinTopStatements * 2,
-                           Opts.MaxTopStatements * 3 * Scale));
-  unsigned NTop = unsigned(R.range(Opts.MinTopStatements,
-                                   Opts.MaxTopStatements * Scale));
-  for (unsigned K = 0; K < NTop && (StmtBudget > 0 || K < Opts.MinTopStatements);
-       ++K)
+  StmtBudget = int(
+      R.range(Opts.MinTopStatements * 2, Opts.MaxTopStatements * 3 * Scale));
+  unsigned NTop =
+      unsigned(R.range(Opts.MinTopStatements, Opts.MaxTopStatements * Scale));
+  for (unsigned K = 0;
+       K < NTop && (StmtBudget > 0 || K < Opts.MinTopStatements); ++K)
     genStatement();
 
   // The output: every top-level variable feeds the colour, so that most of
@@ -928,9 +936,9 @@ GeneratedShader Generator::run() {
     if (!V.TopLevel)
       continue;
     // The inputs and parameters themselves only sometimes.
-    if (!V.Assignable && (V.Control || V.Name == "i" || V.Name == "j" ||
-                          V.Name == "surface_normal" ||
-                          V.Name == "eye_position") &&
+    if (!V.Assignable &&
+        (V.Control || V.Name == "i" || V.Name == "j" ||
+         V.Name == "surface_normal" || V.Name == "eye_position") &&
         !R.chance(25))
       continue;
     switch (V.Type) {
@@ -993,8 +1001,8 @@ GeneratedShader Generator::run() {
     declare(V);
     ++BlockDepth;
     line("  if (" + genCond(2) + ") {");
-    line("    SetPixelColor(j, i, VecAdd(rgb, vec(" + genDouble(1) + ", " +
-         K + ", 0.0)), dib);");
+    line("    SetPixelColor(j, i, VecAdd(rgb, vec(" + genDouble(1) + ", " + K +
+         ", 0.0)), dib);");
     line("  }");
     --BlockDepth;
     popScope();

@@ -82,7 +82,7 @@ struct GeneratedParam {
 
 struct GeneratedShader {
   uint64_t Seed = 0;
-  std::string Name;    ///< the shader function's name
+  std::string Name; ///< the shader function's name
   std::string Source;
   std::vector<GeneratedParam> Params;
 };

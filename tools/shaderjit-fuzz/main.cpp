@@ -49,7 +49,8 @@ using namespace shaderjit::fuzz;
 
 namespace {
 
-//===--- Crash reporting ----------------------------------------------------===//
+//===--- Crash reporting
+//----------------------------------------------------===//
 
 /// What is being tested, for the fatal-signal handler: the seed, and a crash
 /// report prepared before each case (written as is when the case crashes).
@@ -132,7 +133,8 @@ void onFatalSignal(int Sig) {
   std::raise(Sig);
 }
 
-//===--- Options and statistics ---------------------------------------------===//
+//===--- Options and statistics
+//---------------------------------------------===//
 
 struct Options {
   uint64_t Count = 100;
@@ -160,7 +162,7 @@ struct Options {
 /// Counters of a run; a worker keeps them in its state file so that they
 /// survive a crash.
 struct Stats {
-  uint64_t Next = 0;  ///< the seed being tested, or the next one
+  uint64_t Next = 0; ///< the seed being tested, or the next one
   bool Done = false;
   uint64_t Shaders = 0, Passed = 0, Failed = 0, Rejected = 0, Crashes = 0;
   uint64_t Sets = 0, Unspecialized = 0, Comparisons = 0;
@@ -201,19 +203,18 @@ std::string Stats::serialize() const {
   OS << "next " << Next << "\ndone " << Done << "\nshaders " << Shaders
      << "\npassed " << Passed << "\nfailed " << Failed << "\nrejected "
      << Rejected << "\ncrashes " << Crashes << "\nsets " << Sets
-     << "\nunspecialized " << Unspecialized << "\ncomparisons "
-     << Comparisons << "\nfallback-shaders " << ShadersWithFallback
-     << "\ncache-sets " << SetsWithCache << "\ncache-bytes " << CacheBytes
-     << "\ncache-max " << MaxCacheBytes << "\nt-frontend " << FrontendSeconds
-     << "\nt-original " << OriginalSeconds << "\nt-specialize "
-     << SpecializeSeconds << "\nt-run " << RunSeconds << "\nt-all "
-     << Seconds << "\nslowest " << SlowestSeconds << " " << SlowestSeed
-     << "\n";
+     << "\nunspecialized " << Unspecialized << "\ncomparisons " << Comparisons
+     << "\nfallback-shaders " << ShadersWithFallback << "\ncache-sets "
+     << SetsWithCache << "\ncache-bytes " << CacheBytes << "\ncache-max "
+     << MaxCacheBytes << "\nt-frontend " << FrontendSeconds << "\nt-original "
+     << OriginalSeconds << "\nt-specialize " << SpecializeSeconds << "\nt-run "
+     << RunSeconds << "\nt-all " << Seconds << "\nslowest " << SlowestSeconds
+     << " " << SlowestSeed << "\n";
   for (const auto &[V, N] : Failures)
     OS << "verdict " << V << " " << N << "\n";
   for (const auto &[R, F] : Reasons)
-    OS << "reason " << F.Count << " " << F.FirstSeed << "\t" << oneLine(F.FirstSet)
-       << "\t" << oneLine(R) << "\n";
+    OS << "reason " << F.Count << " " << F.FirstSeed << "\t"
+       << oneLine(F.FirstSet) << "\t" << oneLine(R) << "\n";
   for (const std::string &L : FailureLines)
     OS << "failure " << oneLine(L) << "\n";
   for (const auto &[K, N] : Reductions)
@@ -231,26 +232,46 @@ bool Stats::parse(const std::string &Text) {
     std::string K;
     L >> K;
     Any = true;
-    if (K == "next") L >> Next;
-    else if (K == "done") L >> Done;
-    else if (K == "shaders") L >> Shaders;
-    else if (K == "passed") L >> Passed;
-    else if (K == "failed") L >> Failed;
-    else if (K == "rejected") L >> Rejected;
-    else if (K == "crashes") L >> Crashes;
-    else if (K == "sets") L >> Sets;
-    else if (K == "unspecialized") L >> Unspecialized;
-    else if (K == "comparisons") L >> Comparisons;
-    else if (K == "fallback-shaders") L >> ShadersWithFallback;
-    else if (K == "cache-sets") L >> SetsWithCache;
-    else if (K == "cache-bytes") L >> CacheBytes;
-    else if (K == "cache-max") L >> MaxCacheBytes;
-    else if (K == "t-frontend") L >> FrontendSeconds;
-    else if (K == "t-original") L >> OriginalSeconds;
-    else if (K == "t-specialize") L >> SpecializeSeconds;
-    else if (K == "t-run") L >> RunSeconds;
-    else if (K == "t-all") L >> Seconds;
-    else if (K == "slowest") L >> SlowestSeconds >> SlowestSeed;
+    if (K == "next")
+      L >> Next;
+    else if (K == "done")
+      L >> Done;
+    else if (K == "shaders")
+      L >> Shaders;
+    else if (K == "passed")
+      L >> Passed;
+    else if (K == "failed")
+      L >> Failed;
+    else if (K == "rejected")
+      L >> Rejected;
+    else if (K == "crashes")
+      L >> Crashes;
+    else if (K == "sets")
+      L >> Sets;
+    else if (K == "unspecialized")
+      L >> Unspecialized;
+    else if (K == "comparisons")
+      L >> Comparisons;
+    else if (K == "fallback-shaders")
+      L >> ShadersWithFallback;
+    else if (K == "cache-sets")
+      L >> SetsWithCache;
+    else if (K == "cache-bytes")
+      L >> CacheBytes;
+    else if (K == "cache-max")
+      L >> MaxCacheBytes;
+    else if (K == "t-frontend")
+      L >> FrontendSeconds;
+    else if (K == "t-original")
+      L >> OriginalSeconds;
+    else if (K == "t-specialize")
+      L >> SpecializeSeconds;
+    else if (K == "t-run")
+      L >> RunSeconds;
+    else if (K == "t-all")
+      L >> Seconds;
+    else if (K == "slowest")
+      L >> SlowestSeconds >> SlowestSeed;
     else if (K == "verdict") {
       std::string V;
       uint64_t N = 0;
@@ -280,15 +301,17 @@ bool Stats::parse(const std::string &Text) {
 }
 
 void Stats::merge(const Stats &Other) {
-  for (auto [Mine, Theirs] :
-       {std::pair{&Shaders, Other.Shaders}, {&Passed, Other.Passed},
-        {&Failed, Other.Failed}, {&Rejected, Other.Rejected},
-        {&Crashes, Other.Crashes}, {&Sets, Other.Sets},
-        {&Unspecialized, Other.Unspecialized},
-        {&Comparisons, Other.Comparisons},
-        {&ShadersWithFallback, Other.ShadersWithFallback},
-        {&SetsWithCache, Other.SetsWithCache},
-        {&CacheBytes, Other.CacheBytes}})
+  for (auto [Mine, Theirs] : {std::pair{&Shaders, Other.Shaders},
+                              {&Passed, Other.Passed},
+                              {&Failed, Other.Failed},
+                              {&Rejected, Other.Rejected},
+                              {&Crashes, Other.Crashes},
+                              {&Sets, Other.Sets},
+                              {&Unspecialized, Other.Unspecialized},
+                              {&Comparisons, Other.Comparisons},
+                              {&ShadersWithFallback, Other.ShadersWithFallback},
+                              {&SetsWithCache, Other.SetsWithCache},
+                              {&CacheBytes, Other.CacheBytes}})
     *Mine += Theirs;
   MaxCacheBytes = std::max(MaxCacheBytes, Other.MaxCacheBytes);
   FrontendSeconds += Other.FrontendSeconds;
@@ -342,8 +365,8 @@ std::string readFile(const std::string &Path, bool &Ok) {
 
 bool writeFile(const std::string &Path, const std::string &Text) {
   std::error_code EC;
-  std::filesystem::create_directories(
-      std::filesystem::path(Path).parent_path(), EC);
+  std::filesystem::create_directories(std::filesystem::path(Path).parent_path(),
+                                      EC);
   std::string Tmp = Path + ".tmp";
   {
     std::ofstream Out(Tmp, std::ios::binary);
@@ -358,8 +381,7 @@ bool writeFile(const std::string &Path, const std::string &Text) {
 /// The parameter sets tried on a shader: each parameter alone, then Extra
 /// random subsets of two or more.
 std::vector<std::vector<std::string>> parameterSets(const Shader &S,
-                                                    unsigned Extra,
-                                                    Random &R) {
+                                                    unsigned Extra, Random &R) {
   std::vector<std::vector<std::string>> Sets;
   const std::vector<ParamInfo> &Ps = S.params();
   for (const ParamInfo &P : Ps)
@@ -406,7 +428,8 @@ std::string caseHeader(const std::string &Title, const Shader &S,
   return H.str();
 }
 
-//===--- Subprocesses ---------------------------------------------------------===//
+//===--- Subprocesses
+//---------------------------------------------------------===//
 
 struct ChildResult {
   bool Signalled = false;
@@ -483,7 +506,8 @@ ChildResult runSelf(const std::vector<std::string> &Args,
   return resultOf(St);
 }
 
-//===--- Failures ------------------------------------------------------------===//
+//===--- Failures
+//------------------------------------------------------------===//
 
 /// Reduces a failing case and writes DIR/failure-SEED.c (and the unreduced
 /// shader as failure-SEED.orig.c); returns the path.
@@ -536,13 +560,12 @@ std::string reportFailure(const Options &O, const GeneratedShader &G,
 /// Reduces the crash the worker left in DIR/crash-SEED.c by replaying
 /// candidates in fresh processes, and writes DIR/failure-SEED.c. Returns a
 /// line for the summary.
-std::string reportCrash(const Options &O, uint64_t Seed, int Sig,
-                        Stats &St) {
+std::string reportCrash(const Options &O, uint64_t Seed, int Sig, Stats &St) {
   std::string CrashFile = O.OutDir + "/crash-" + std::to_string(Seed) + ".c";
   bool Ok;
   std::string Saved = readFile(CrashFile, Ok);
-  std::string Line = "seed " + std::to_string(Seed) + ": crashed (" +
-                     signalName(Sig) + ")";
+  std::string Line =
+      "seed " + std::to_string(Seed) + ": crashed (" + signalName(Sig) + ")";
   if (!Ok)
     return Line + " before its first case; no case saved";
   // The header's @fuzz lines, then the shader.
@@ -606,7 +629,8 @@ std::string reportCrash(const Options &O, uint64_t Seed, int Sig,
   return Line + ", reduced case in " + Base + ".c";
 }
 
-//===--- The fuzzing loop ----------------------------------------------------===//
+//===--- The fuzzing loop
+//----------------------------------------------------===//
 
 void printSummary(const Options &O, const Stats &St, const Fixture *F) {
   std::cout << "shaderjit-fuzz: seeds " << O.Seed << ".."
@@ -618,8 +642,7 @@ void printSummary(const Options &O, const Stats &St, const Fixture *F) {
   std::cout << "  shaders: " << St.Shaders << " (" << St.Rejected
             << " rejected by the front end, " << St.Crashes << " crashed)\n";
   std::cout << "  parameter sets: " << St.Sets << " (" << St.Unspecialized
-            << " unspecialized, in " << St.ShadersWithFallback
-            << " shaders)\n";
+            << " unspecialized, in " << St.ShadersWithFallback << " shaders)\n";
   std::cout << "  sets with a per-pixel cache: " << St.SetsWithCache
             << " (mean "
             << (St.SetsWithCache ? St.CacheBytes / St.SetsWithCache : 0)
@@ -693,8 +716,7 @@ int runShaders(const Options &O, Stats &St, const Fixture &F) {
            ": generator bug, the front end rejected the shader (" + Path +
            "): " + S.message());
     } else if ((*S)->params().size() != G.Params.size()) {
-      Fail("seed " + std::to_string(Seed) +
-           ": generator bug, the shader has " +
+      Fail("seed " + std::to_string(Seed) + ": generator bug, the shader has " +
            std::to_string((*S)->params().size()) + " parameters, expected " +
            std::to_string(G.Params.size()));
     } else {
@@ -714,8 +736,8 @@ int runShaders(const Options &O, Stats &St, const Fixture &F) {
           TestCase C = makeCase(**S, Set, O.Readers, R);
           // What the signal handler writes if this case crashes.
           std::string Head = caseHeader(
-              "shaderjit-fuzz crash, seed " + std::to_string(Seed), **S, C,
-              "", CrashPath, F.G.Width, F.G.Height, /*Close=*/false);
+              "shaderjit-fuzz crash, seed " + std::to_string(Seed), **S, C, "",
+              CrashPath, F.G.Width, F.G.Height, /*Close=*/false);
           CrashHead = std::move(Head);
           CrashTail = " */\n" + G.Source;
           CaseResult Res = runCase(**S, **Orig, C, F);
@@ -726,8 +748,8 @@ int runShaders(const Options &O, Stats &St, const Fixture &F) {
           if (Res.CacheBytes) {
             ++St.SetsWithCache;
             St.CacheBytes += Res.CacheBytes;
-            St.MaxCacheBytes = std::max<uint64_t>(St.MaxCacheBytes,
-                                                  Res.CacheBytes);
+            St.MaxCacheBytes =
+                std::max<uint64_t>(St.MaxCacheBytes, Res.CacheBytes);
           }
           if (Res.Unspecialized) {
             ++St.Unspecialized;
@@ -750,8 +772,7 @@ int runShaders(const Options &O, Stats &St, const Fixture &F) {
                     << "}: " << verdictName(Res.V) << "\n"
                     << Res.Message << std::flush;
           std::string Kind = verdictName(Res.V);
-          bool Reduce =
-              O.Reduce && St.Reductions[Kind] < O.MaxReductions;
+          bool Reduce = O.Reduce && St.Reductions[Kind] < O.MaxReductions;
           if (Reduce) {
             ++St.Reductions[Kind];
             std::cout << "reducing..." << std::endl;
@@ -822,8 +843,7 @@ int runSupervised(const Options &O, const std::vector<std::string> &Args) {
     bool Ok;
     std::string Text = readFile(O.Resume, Ok);
     if (!Ok || !St.parse(Text)) {
-      std::cerr << "shaderjit-fuzz: cannot read the state " << O.Resume
-                << "\n";
+      std::cerr << "shaderjit-fuzz: cannot read the state " << O.Resume << "\n";
       return 2;
     }
     St.Done = false;
@@ -933,14 +953,15 @@ int runJobs(const Options &O, const std::vector<std::string> &Args) {
     std::filesystem::remove(J.StatsFile, EC);
     All.merge(St);
   }
-  All.Seconds = std::chrono::duration<double>(
-                    std::chrono::steady_clock::now() - T0)
-                    .count();
+  All.Seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+          .count();
   printSummary(O, All, nullptr);
   return All.Failed || Broken ? 1 : 0;
 }
 
-//===--- Replay ---------------------------------------------------------------===//
+//===--- Replay
+//---------------------------------------------------------------===//
 
 int replay(const Options &O) {
   std::vector<std::string> Files;
@@ -985,13 +1006,12 @@ int replay(const Options &O) {
     Testing = true;
     CrashPath.clear();
     ReplayName = Path;
-    CaseResult R = runSource(Src, std::filesystem::path(Path).filename(), C,
-                             It->second);
+    CaseResult R =
+        runSource(Src, std::filesystem::path(Path).filename(), C, It->second);
     Testing = false;
     if (R.V == Verdict::Pass) {
       std::cout << "PASS " << Path << " {" << joinSet(C.Set) << "}"
-                << (R.Unspecialized ? " (unspecialized: " + R.Reason + ")"
-                                    : "")
+                << (R.Unspecialized ? " (unspecialized: " + R.Reason + ")" : "")
                 << ", " << R.Comparisons << " pixels\n";
       ++Passed;
     } else {

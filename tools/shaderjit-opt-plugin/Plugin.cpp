@@ -16,6 +16,7 @@
 
 extern "C" ::llvm::PassPluginLibraryInfo LLVM_ATTRIBUTE_WEAK
 llvmGetPassPluginInfo() {
-  return {LLVM_PLUGIN_API_VERSION, "shaderjit", LLVM_VERSION_STRING,
-          [](llvm::PassBuilder &PB) { shaderjit::registerShaderjitPasses(PB); }};
+  return {
+      LLVM_PLUGIN_API_VERSION, "shaderjit", LLVM_VERSION_STRING,
+      [](llvm::PassBuilder &PB) { shaderjit::registerShaderjitPasses(PB); }};
 }

@@ -215,10 +215,24 @@ const double kSubMin = 0x1p-1074, kSubMax = 0x0.fffffffffffffp-1022,
              kDblMin = 0x1p-1022, kDblMax = 0x1.fffffffffffffp+1023;
 
 std::vector<double> commonSpecials() {
-  std::vector<double> v = {0.0, kInf, kNaN, kSubMin, kSubMax, 0x1p-1050,
-                           kDblMin, kDblMax, 1.0, 0.5, 2.0,
-                           std::nextafter(1.0, 0.0), std::nextafter(1.0, 2.0),
-                           0x1p-54, 0x1p-27, 1e-300, 1e300, 0x1p1000};
+  std::vector<double> v = {0.0,
+                           kInf,
+                           kNaN,
+                           kSubMin,
+                           kSubMax,
+                           0x1p-1050,
+                           kDblMin,
+                           kDblMax,
+                           1.0,
+                           0.5,
+                           2.0,
+                           std::nextafter(1.0, 0.0),
+                           std::nextafter(1.0, 2.0),
+                           0x1p-54,
+                           0x1p-27,
+                           1e-300,
+                           1e300,
+                           0x1p1000};
   size_t n = v.size();
   for (size_t i = 0; i < n; ++i)
     v.push_back(-v[i]);
@@ -236,17 +250,32 @@ std::vector<std::pair<double, double>> unary(std::vector<double> extra) {
 
 std::vector<std::pair<double, double>> expSpecials() {
   double top = 0x1.62e42fefa39efp+9; // largest x with exp(x) finite
-  return unary({top, std::nextafter(top, kInf), 709.78, 710.0, 1e3,
+  return unary({top,
+                std::nextafter(top, kInf),
+                709.78,
+                710.0,
+                1e3,
                 -0x1.6232bdd7abcd2p+9, // about log(DBL_MIN)
-                -708.4, -708.3, -744.4400719213812, -745.1332191019411,
-                -745.1332191019412, -745.2, -746.0, -1e3, 1.0, -1.0, 0x1p-1000,
-                -0x1p-1000, 0x1p-60, -0x1p-60});
+                -708.4,
+                -708.3,
+                -744.4400719213812,
+                -745.1332191019411,
+                -745.1332191019412,
+                -745.2,
+                -746.0,
+                -1e3,
+                1.0,
+                -1.0,
+                0x1p-1000,
+                -0x1p-1000,
+                0x1p-60,
+                -0x1p-60});
 }
 
 std::vector<std::pair<double, double>> logSpecials() {
-  return unary({2.718281828459045, 0x1.6a09e667f3bcdp-1,
-                0x1.6a09e667f3bcdp+0, 0.999, 1.001, 10.0, 0x1p-1073,
-                0x1.8p-1074, 0x1.0000000000001p-1022, 1e-320});
+  return unary({2.718281828459045, 0x1.6a09e667f3bcdp-1, 0x1.6a09e667f3bcdp+0,
+                0.999, 1.001, 10.0, 0x1p-1073, 0x1.8p-1074,
+                0x1.0000000000001p-1022, 1e-320});
 }
 
 // C99 Annex F F.10.4.4 (pow): every combination of these.
@@ -254,11 +283,18 @@ std::vector<std::pair<double, double>> powSpecials() {
   std::vector<double> xs = commonSpecials();
   for (double x : {3.0, -3.0, 0.999, -0.999, 1.001, -1.001, 10.0, -10.0})
     xs.push_back(x);
-  std::vector<double> ys = {0.0, kInf, kNaN, 1.0, 2.0, 3.0, 0.5, 1.5, 0x1p53,
-                            0x1p53 - 1.0, 0x1p53 + 2.0, 0x1p52 + 1.0, 0x1p64,
-                            0x1p64 + 0x1p12, kDblMax, kDblMin, kSubMin,
-                            1023.0, 1024.0, 1074.0, 1075.0, 1022.5, 7.0,
-                            1e10 + 1.0};
+  std::vector<double> ys = {0.0,          kInf,
+                            kNaN,         1.0,
+                            2.0,          3.0,
+                            0.5,          1.5,
+                            0x1p53,       0x1p53 - 1.0,
+                            0x1p53 + 2.0, 0x1p52 + 1.0,
+                            0x1p64,       0x1p64 + 0x1p12,
+                            kDblMax,      kDblMin,
+                            kSubMin,      1023.0,
+                            1024.0,       1074.0,
+                            1075.0,       1022.5,
+                            7.0,          1e10 + 1.0};
   size_t n = ys.size();
   for (size_t i = 0; i < n; ++i)
     ys.push_back(-ys[i]);
@@ -267,17 +303,44 @@ std::vector<std::pair<double, double>> powSpecials() {
     for (double y : ys)
       out.push_back({x, y});
   // Overflow and underflow thresholds.
-  for (auto p : std::vector<std::pair<double, double>>{
-           {2.0, 1023.0}, {2.0, 1024.0}, {2.0, 0x1.fffffffffffffp+9},
-           {2.0, -1022.0}, {2.0, -1074.0}, {2.0, -1075.0}, {2.0, -1074.5},
-           {2.0, -1073.5}, {2.0, -1022.5}, {0.5, 1074.0}, {0.5, 1075.0},
-           {10.0, 308.0}, {10.0, 308.25}, {10.0, 309.0}, {10.0, -307.5},
-           {10.0, -323.5}, {10.0, -324.0}, {-2.0, 1023.0}, {-2.0, 1024.0},
-           {-2.0, 1025.0}, {-2.0, -1074.0}, {-2.0, -1075.0}, {-2.0, -1073.0},
-           {-0.5, 1073.0}, {-0.5, 1075.0}, {kDblMax, 0.5}, {kDblMax, -1.0},
-           {kDblMin, 0.5}, {kSubMin, 0.5}, {kSubMin, -1.0}, {kSubMax, 1.0},
-           {kSubMin, 1.0}, {1.0 + 0x1p-52, 0x1p62}, {1.0 - 0x1p-53, 0x1p62},
-           {1.0 + 0x1p-52, -0x1p62}, {4.0, 0.5}, {-8.0, 1.0 / 3.0}})
+  for (auto p :
+       std::vector<std::pair<double, double>>{{2.0, 1023.0},
+                                              {2.0, 1024.0},
+                                              {2.0, 0x1.fffffffffffffp+9},
+                                              {2.0, -1022.0},
+                                              {2.0, -1074.0},
+                                              {2.0, -1075.0},
+                                              {2.0, -1074.5},
+                                              {2.0, -1073.5},
+                                              {2.0, -1022.5},
+                                              {0.5, 1074.0},
+                                              {0.5, 1075.0},
+                                              {10.0, 308.0},
+                                              {10.0, 308.25},
+                                              {10.0, 309.0},
+                                              {10.0, -307.5},
+                                              {10.0, -323.5},
+                                              {10.0, -324.0},
+                                              {-2.0, 1023.0},
+                                              {-2.0, 1024.0},
+                                              {-2.0, 1025.0},
+                                              {-2.0, -1074.0},
+                                              {-2.0, -1075.0},
+                                              {-2.0, -1073.0},
+                                              {-0.5, 1073.0},
+                                              {-0.5, 1075.0},
+                                              {kDblMax, 0.5},
+                                              {kDblMax, -1.0},
+                                              {kDblMin, 0.5},
+                                              {kSubMin, 0.5},
+                                              {kSubMin, -1.0},
+                                              {kSubMax, 1.0},
+                                              {kSubMin, 1.0},
+                                              {1.0 + 0x1p-52, 0x1p62},
+                                              {1.0 - 0x1p-53, 0x1p62},
+                                              {1.0 + 0x1p-52, -0x1p62},
+                                              {4.0, 0.5},
+                                              {-8.0, 1.0 / 3.0}})
     out.push_back(p);
   return out;
 }
@@ -307,12 +370,12 @@ std::vector<std::pair<double, double>> atan2Specials() {
 
 std::vector<Function> registry() {
   std::vector<Function> fs = {
-      {"exp", 1, ulp_sj_exp, nullptr, ::exp, nullptr, mpfr_exp, nullptr,
-       genExp, expSpecials},
-      {"log", 1, ulp_sj_log, nullptr, ::log, nullptr, mpfr_log, nullptr,
-       genLog, logSpecials},
-      {"pow", 2, nullptr, ulp_sj_pow, nullptr, ::pow, nullptr, mpfr_pow,
-       genPow, powSpecials},
+      {"exp", 1, ulp_sj_exp, nullptr, ::exp, nullptr, mpfr_exp, nullptr, genExp,
+       expSpecials},
+      {"log", 1, ulp_sj_log, nullptr, ::log, nullptr, mpfr_log, nullptr, genLog,
+       logSpecials},
+      {"pow", 2, nullptr, ulp_sj_pow, nullptr, ::pow, nullptr, mpfr_pow, genPow,
+       powSpecials},
   };
   // The trigonometric functions (lib/Runtime/include/shaderjit_trig.h).
   struct Trig {
@@ -417,8 +480,8 @@ public:
     }
     ++st.inputs;
     // Special results must match exactly.
-    bool special = mpfr_nan_p(exact_) || mpfr_inf_p(exact_) ||
-                   mpfr_zero_p(exact_);
+    bool special =
+        mpfr_nan_p(exact_) || mpfr_inf_p(exact_) || mpfr_zero_p(exact_);
     double cr = mpfr_get_d(exact_, MPFR_RNDN);
     if (!special && fixed && mpfr_cmp_d(exact_, cr) == 0)
       special = true;
@@ -603,8 +666,8 @@ int main(int argc, char **argv) {
         uint64_t begin = (uint64_t)task.chunk * kChunk;
         uint64_t end = std::min(opt.count, begin + kChunk);
         Rng rng(opt.seed * 0x100000001B3ULL ^
-                (std::hash<std::string>()(f.name) + (uint64_t)task.chunk *
-                                                        0x9E3779B97F4A7C15ULL));
+                (std::hash<std::string>()(f.name) +
+                 (uint64_t)task.chunk * 0x9E3779B97F4A7C15ULL));
         for (uint64_t i = begin; i < end; ++i) {
           double x = 0, y = 0;
           f.gen(rng, x, y);
@@ -633,18 +696,16 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < fs.size(); ++i) {
     const Function &f = fs[i];
     const Stats &s = stats[i];
-    std::printf("| %s | %llu | %s | %s | %s | %s | %s | %s | %s | %s | %llu / "
-                "%llu / %llu |\n",
-                f.name, (unsigned long long)s.inputs,
-                fmtErr(s.lib.worst.err).c_str(), fmtMean(s.lib).c_str(),
-                fmtRounded(s.lib, s.inputs).c_str(),
-                fmtInput(f, s.lib.worst).c_str(),
-                fmtErr(s.glibc.worst.err).c_str(), fmtMean(s.glibc).c_str(),
-                fmtRounded(s.glibc, s.inputs).c_str(),
-                fmtInput(f, s.glibc.worst).c_str(),
-                (unsigned long long)s.lib.specialBad,
-                (unsigned long long)s.glibc.specialBad,
-                (unsigned long long)s.specials);
+    std::printf(
+        "| %s | %llu | %s | %s | %s | %s | %s | %s | %s | %s | %llu / "
+        "%llu / %llu |\n",
+        f.name, (unsigned long long)s.inputs, fmtErr(s.lib.worst.err).c_str(),
+        fmtMean(s.lib).c_str(), fmtRounded(s.lib, s.inputs).c_str(),
+        fmtInput(f, s.lib.worst).c_str(), fmtErr(s.glibc.worst.err).c_str(),
+        fmtMean(s.glibc).c_str(), fmtRounded(s.glibc, s.inputs).c_str(),
+        fmtInput(f, s.glibc.worst).c_str(),
+        (unsigned long long)s.lib.specialBad,
+        (unsigned long long)s.glibc.specialBad, (unsigned long long)s.specials);
     if (!(s.lib.worst.err <= 1.0) || s.lib.specialBad)
       fail = true;
     for (const auto &b : s.bad)

@@ -88,8 +88,8 @@ Stats summarize(std::vector<double> V) {
 }
 
 Json toJson(const Stats &S) {
-  return Json{{"median", S.Median}, {"min", S.Min}, {"max", S.Max},
-              {"runs", S.Runs}};
+  return Json{
+      {"median", S.Median}, {"min", S.Min}, {"max", S.Max}, {"runs", S.Runs}};
 }
 
 /// The paper's Table 1 (Guenter, Knoblock, Ruf, "Specializing Shaders",
@@ -140,13 +140,13 @@ const std::map<std::string, std::pair<double, double>> PaperRange = {
     {"phong", {1.4, 7.4}}, {"texture", {1.0, 97.0}}};
 
 // Targets of the performance model (bench/README.md).
-constexpr double FloorTarget = 1.3;        // memory-bound reader / floor
-constexpr double SpecularFloorTarget = 3;  // Texture specular / floor
-constexpr double LowestRatio = 0.97;       // 1.0 but for noise
-constexpr double LoaderTarget = 1.5;       // loader time / original time
-constexpr double ColdTargetMs = 50;        // fresh engine, no disk
-constexpr double WarmTargetMs = 0.1;       // second specialize, from memory
-constexpr double DiskTargetMs = 5;         // new engine, from disk
+constexpr double FloorTarget = 1.3;       // memory-bound reader / floor
+constexpr double SpecularFloorTarget = 3; // Texture specular / floor
+constexpr double LowestRatio = 0.97;      // 1.0 but for noise
+constexpr double LoaderTarget = 1.5;      // loader time / original time
+constexpr double ColdTargetMs = 50;       // fresh engine, no disk
+constexpr double WarmTargetMs = 0.1;      // second specialize, from memory
+constexpr double DiskTargetMs = 5;        // new engine, from disk
 
 constexpr size_t BandwidthBytes = size_t(256) << 20;
 
@@ -198,8 +198,7 @@ Bandwidth measureBandwidth(std::string When, size_t Bytes, int Reps) {
   B.OneThreadSeconds = summarize(One);
   B.AllThreadsSeconds = summarize(All);
   B.OneThreadGBs = 2.0 * Bytes / B.OneThreadSeconds.Median / 1e9;
-  B.AllThreadsGBs =
-      2.0 * Bytes * B.Threads / B.AllThreadsSeconds.Median / 1e9;
+  B.AllThreadsGBs = 2.0 * Bytes * B.Threads / B.AllThreadsSeconds.Median / 1e9;
   return B;
 }
 
@@ -221,12 +220,11 @@ void addFloors(Json &Resolutions, double BytesPerSecond) {
       for (Json &R : Sh["rows"])
         for (const char *Mode : {"exact", "fast"}) {
           Json &M = R[Mode];
-          double FloorMs =
-              Res["pixels"].get<double>() *
-              (M["bytes_per_pixel"].get<double>() +
-               M["reader_input_bytes"].get<double>() +
-               M["reader_output_bytes"].get<double>()) /
-              BytesPerSecond * 1e3;
+          double FloorMs = Res["pixels"].get<double>() *
+                           (M["bytes_per_pixel"].get<double>() +
+                            M["reader_input_bytes"].get<double>() +
+                            M["reader_output_bytes"].get<double>()) /
+                           BytesPerSecond * 1e3;
           M["floor_ms"] = FloorMs;
           M["reader_over_floor"] =
               M["reader_ms"]["median"].get<double>() / FloorMs;
@@ -252,8 +250,8 @@ double movedValue(const ParamInfo &P, double Loaded) {
 /// One shader under test: the program, the values its parameters take
 /// before the slider moves, and where the values came from.
 struct BenchShader {
-  std::string Name;   ///< "phong", "texture"
-  std::string Title;  ///< "Phong", "Texture"
+  std::string Name;  ///< "phong", "texture"
+  std::string Title; ///< "Phong", "Texture"
   std::string ValuesFrom;
   std::shared_ptr<const Shader> Program;
   std::vector<double> Values;
@@ -272,8 +270,8 @@ const char *modeKey(int Mode) {
 
 /// Times and checks one (shader, parameter, mode) on a span.
 Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
-              const PixelSpan &Span, const ObjectGeometry &Geometry,
-              int Runs, ColourPlanes *ExactOriginal) {
+              const PixelSpan &Span, const ObjectGeometry &Geometry, int Runs,
+              ColourPlanes *ExactOriginal) {
   const ParamInfo &P = BS.Program->params()[ParamIndex];
   const Specialization &Spec = *BS.Specs[Mode][ParamIndex];
   const OriginalKernel &Orig = *BS.Original[Mode];
@@ -525,7 +523,7 @@ bool isMemoryBound(const std::string &Shader, const std::string &Param) {
   static const std::set<std::string> Phong = {"red", "green", "blue",
                                               "ks",  "kd",    "ambient"};
   static const std::set<std::string> Texture = {
-      "red0", "green0", "blue0", "red1", "green1", "blue1", "ambient",
+      "red0", "green0", "blue0", "red1", "green1", "blue1",    "ambient",
       "kd",   "ks",     "r1",    "r2",   "blur",   "amplitude"};
   return (Shader == "phong" ? Phong : Texture).count(Param) != 0;
 }
@@ -542,13 +540,13 @@ Json evaluateTargets(const Json &Results) {
       unsigned Total = unsigned(Sh["rows"].size());
       for (const PaperThreshold &PT : PaperThresholds.at(Name)) {
         unsigned N = countAtLeast(Sh["rows"], "exact", PT.Ratio);
-        T.push_back(target(Sh["title"].get<std::string>() + " parameters >= " +
-                               fmt("%g", PT.Ratio) + "x at " + Size,
-                           ">= " + std::to_string(PT.Count) + " of " +
-                               std::to_string(Total) + " (the paper)",
-                           N,
-                           std::to_string(N) + " of " + std::to_string(Total),
-                           N >= PT.Count));
+        T.push_back(
+            target(Sh["title"].get<std::string>() +
+                       " parameters >= " + fmt("%g", PT.Ratio) + "x at " + Size,
+                   ">= " + std::to_string(PT.Count) + " of " +
+                       std::to_string(Total) + " (the paper)",
+                   N, std::to_string(N) + " of " + std::to_string(Total),
+                   N >= PT.Count));
       }
     }
   }
@@ -574,12 +572,10 @@ Json evaluateTargets(const Json &Results) {
               V < LowestRatio && readerIsOriginal(R[ModeNames[Mode]]);
         }
     T.push_back(target(std::string("ratios below ") + fmt("%g", LowestRatio) +
-                           " (" + ModeNames[Mode] +
-                           " mode, every resolution)",
+                           " (" + ModeNames[Mode] + " mode, every resolution)",
                        "none", Below,
                        std::to_string(Below) + " (lowest " +
-                           fmt("%.3f", Lowest) +
-                           "x: " + Where + "; " +
+                           fmt("%.3f", Lowest) + "x: " + Where + "; " +
                            std::to_string(BelowUnspecialized) +
                            " of them with the original as the reader)",
                        Below == 0));
@@ -632,10 +628,9 @@ Json evaluateTargets(const Json &Results) {
         continue;
       for (const Json &R : Sh["rows"]) {
         std::string Param = R["param"];
-        double Goal = Param == "specular" ? 4.0
-                      : Param == "lx" || Param == "ly" || Param == "lz"
-                          ? 1.5
-                          : 0.0;
+        double Goal = Param == "specular"                               ? 4.0
+                      : Param == "lx" || Param == "ly" || Param == "lz" ? 1.5
+                                                                        : 0.0;
         if (Goal == 0)
           continue;
         double V = R["exact"]["ratio"].get<double>();
@@ -658,15 +653,14 @@ Json evaluateTargets(const Json &Results) {
                            ": exact original / fast original (Phong)",
                        "<= 1.25x", Over, ratio(Over) + "x", Over <= 1.25));
     double V = R["exact"]["ratio"].get<double>();
-    T.push_back(target("full screen " + FSize +
-                           ": exact specular reader speedup",
-                       ">= 4x", V, ratio(V) + "x", V >= 4.0));
+    T.push_back(
+        target("full screen " + FSize + ": exact specular reader speedup",
+               ">= 4x", V, ratio(V) + "x", V >= 4.0));
   }
   for (const Json &R : FS["routines"]["rows"])
     if (R["routine"] == "noise") {
       double V = R["exact"]["ns_per_call"].get<double>();
-      T.push_back(target("noise: ns per call per core at " + FSize +
-                             " (exact)",
+      T.push_back(target("noise: ns per call per core at " + FSize + " (exact)",
                          "<= 16 ns", V, fmt("%.1f", V) + " ns", V <= 16.0));
     }
   Latency("cold_ms", "cold", ColdTargetMs);
@@ -751,8 +745,8 @@ std::string markdown(const Json &Results) {
                            R["param"].get<std::string>() + ": " +
                            R["exact"].value("reason", std::string());
       if (!Unspecialized.empty())
-        O << "\nThe reader is the original shader for "
-          << Unspecialized << ".\n";
+        O << "\nThe reader is the original shader for " << Unspecialized
+          << ".\n";
       auto [Lo, Hi] = ratioRange(Sh["rows"], "exact");
       auto [PLo, PHi] = PaperRange.at(Name);
       O << "\nOurs (exact): ratios " << ratio(Lo) << " to " << ratio(Hi);
@@ -809,9 +803,8 @@ std::string markdown(const Json &Results) {
        "|\n| --- | --- | ---: | ---: | ---: | ---: |\n";
   for (const Json &R : RT["rows"])
     O << "| " << R["routine"].get<std::string>() << " | `"
-      << R["call"].get<std::string>() << "` | "
-      << msStats(R["exact"]["ms"]) << " | "
-      << fmt("%.1f", R["exact"]["ns_per_call"].get<double>()) << " | "
+      << R["call"].get<std::string>() << "` | " << msStats(R["exact"]["ms"])
+      << " | " << fmt("%.1f", R["exact"]["ns_per_call"].get<double>()) << " | "
       << msStats(R["fast"]["ms"]) << " | "
       << fmt("%.1f", R["fast"]["ns_per_call"].get<double>()) << " |\n";
   O << "\n";
@@ -847,8 +840,8 @@ std::string markdown(const Json &Results) {
     O << "\n";
   }
   const Json &Lat = Results["latency"];
-  O << "## Specialization latency, " << Lat["shader"].get<std::string>()
-    << " `" << Lat["param"].get<std::string>() << "` (ms)\n\n"
+  O << "## Specialization latency, " << Lat["shader"].get<std::string>() << " `"
+    << Lat["param"].get<std::string>() << "` (ms)\n\n"
     << "| Path | Median | Min | Max | Runs |\n| --- | ---: | ---: | ---: | "
        "---: |\n";
   for (auto [Key, What] :
@@ -878,9 +871,8 @@ std::string markdown(const Json &Results) {
     << "| Target | Goal | Measured | |\n| --- | --- | --- | --- |\n";
   for (const Json &T : Results["targets"])
     O << "| " << T["name"].get<std::string>() << " | "
-      << T["goal"].get<std::string>() << " | "
-      << T["shown"].get<std::string>() << " | "
-      << (T["met"].get<bool>() ? "met" : "**missed**") << " |\n";
+      << T["goal"].get<std::string>() << " | " << T["shown"].get<std::string>()
+      << " | " << (T["met"].get<bool>() ? "met" : "**missed**") << " |\n";
   return O.str();
 }
 
@@ -938,7 +930,8 @@ int runBench(const BenchOptions &O) {
   std::filesystem::create_directories(O.OutDir, EC);
   if (EC)
     return fail({Diagnostic::error(O.OutDir, "cannot create the output "
-                                             "folder: " + EC.message())});
+                                             "folder: " +
+                                                 EC.message())});
 
   Scene Sc = defaultScene();
   auto Shading = prepareShading(Sc);
@@ -987,11 +980,11 @@ int runBench(const BenchOptions &O) {
   auto MeasureBandwidth = [&](std::string When) {
     printf("copy bandwidth (%s): ", When.c_str());
     fflush(stdout);
-    Bandwidths.push_back(measureBandwidth(When, BandwidthBytes,
-                                          O.Quick ? 3 : 11));
+    Bandwidths.push_back(
+        measureBandwidth(When, BandwidthBytes, O.Quick ? 3 : 11));
     const Bandwidth &B = Bandwidths.back();
-    printf("%.1f GB/s on one thread, %.1f GB/s on %u threads\n",
-           B.OneThreadGBs, B.AllThreadsGBs, B.Threads);
+    printf("%.1f GB/s on one thread, %.1f GB/s on %u threads\n", B.OneThreadGBs,
+           B.AllThreadsGBs, B.Threads);
   };
   MeasureBandwidth("start");
 
@@ -1008,9 +1001,9 @@ int runBench(const BenchOptions &O) {
     Json Sp;
     Sp["shader"] = BS.Name;
     Sp["title"] = BS.Title;
-    Sp["frontend"] = {{"clang_ms", BS.Program->timings().Clang * 1e3},
-                      {"canonicalize_ms",
-                       BS.Program->timings().Canonicalize * 1e3}};
+    Sp["frontend"] = {
+        {"clang_ms", BS.Program->timings().Clang * 1e3},
+        {"canonicalize_ms", BS.Program->timings().Canonicalize * 1e3}};
     Json Rows = Json::array();
     for (const ParamInfo &P : BS.Program->params())
       Rows.push_back(Json{{"param", P.Name}});
@@ -1026,17 +1019,17 @@ int runBench(const BenchOptions &O) {
       SO.Kernel = Config;
       for (size_t K = 0; K < BS.Program->params().size(); ++K) {
         auto T0 = Clock::now();
-        auto Spec = E.specialize(*BS.Program, {BS.Program->params()[K].Name},
-                                 SO);
+        auto Spec =
+            E.specialize(*BS.Program, {BS.Program->params()[K].Name}, SO);
         double Total = msSince(T0);
         if (!Spec)
           return fail(Spec.diagnostics());
         BS.Specs[Mode].push_back(*Spec);
         const SpecializeTimings &T = (*Spec)->info().Timings;
         Rows[K][modeKey(Mode)] = {{"analysis_ms", T.Analysis * 1e3},
-                                    {"optimize_ms", T.Optimize * 1e3},
-                                    {"link_ms", T.Link * 1e3},
-                                    {"total_ms", Total}};
+                                  {"optimize_ms", T.Optimize * 1e3},
+                                  {"link_ms", T.Link * 1e3},
+                                  {"total_ms", Total}};
       }
     }
     Sp["params"] = std::move(Rows);
@@ -1081,13 +1074,12 @@ int runBench(const BenchOptions &O) {
         }
         ColourPlanes ExactOriginal;
         for (int Mode = 0; Mode < 2; ++Mode)
-          Row[ModeNames[Mode]] = benchRow(BS, K, Mode, Span, Geometry, O.Runs,
-                                          &ExactOriginal);
+          Row[ModeNames[Mode]] =
+              benchRow(BS, K, Mode, Span, Geometry, O.Runs, &ExactOriginal);
         if (BS.Specs[ReassociateMode][K]->info().BytesPerPixel !=
             BS.Specs[0][K]->info().BytesPerPixel)
-          Row[modeKey(ReassociateMode)] =
-              benchRow(BS, K, ReassociateMode, Span, Geometry, O.Runs,
-                       &ExactOriginal);
+          Row[modeKey(ReassociateMode)] = benchRow(
+              BS, K, ReassociateMode, Span, Geometry, O.Runs, &ExactOriginal);
         const Json &Ex = Row["exact"];
         printf("  %-8s %-10s orig %9s  loader %9s  reader %9s  %7sx  %3u B/px "
                " %s\n",
@@ -1121,8 +1113,7 @@ int runBench(const BenchOptions &O) {
       return fail(G.diagnostics());
     PixelSpan Span = gatherPixels(*G, 1);
     const ObjectGeometry &Geometry = G->Objects[0];
-    printf("full screen %dx%d: %zu Phong pixels\n", FullW, FullH,
-           Span.size());
+    printf("full screen %dx%d: %zu Phong pixels\n", FullW, FullH, Span.size());
     FullScreen["width"] = FullW;
     FullScreen["height"] = FullH;
     FullScreen["pixels"] = Span.size();

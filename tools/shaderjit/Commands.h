@@ -68,9 +68,9 @@ int runBench(const BenchOptions &O);
 struct ServeOptions {
   std::string ScenePath;
   std::string Host = "127.0.0.1";
-  int Port = 8080; ///< 0: any free port
+  int Port = 8080;           ///< 0: any free port
   int Width = 0, Height = 0; ///< 0: the scene camera's
-  std::string ShadersDir; ///< shader files the page may open
+  std::string ShadersDir;    ///< shader files the page may open
   int MaxSessions = 4;
   bool Reassociate = false;
 };

@@ -70,6 +70,5 @@ Result<Scene> loadSceneOrDefault(const std::string &Path) {
   return loadScene(Path);
 }
 
-
 } // namespace tool
 } // namespace shaderjit

@@ -1,4 +1,5 @@
-//===- Demo.cpp - shaderjit demo: the paper's experiment on the default scene ===//
+//===- Demo.cpp - shaderjit demo: the paper's experiment on the default scene
+//===//
 ///
 /// \file
 /// For each object of the default scene and each parameter of its shader:
@@ -75,7 +76,8 @@ int runDemo(const DemoOptions &O) {
   std::filesystem::create_directories(O.OutDir, EC);
   if (EC)
     return fail({Diagnostic::error(O.OutDir, "cannot create the output "
-                                             "folder: " + EC.message())});
+                                             "folder: " +
+                                                 EC.message())});
 
   Engine E;
   SessionOptions SO;
@@ -124,14 +126,13 @@ int runDemo(const DemoOptions &O) {
         std::vector<double> Values = S.objects()[Obj].Params;
         ColourPlanes Want;
         auto T0 = std::chrono::steady_clock::now();
-        if (Status St =
-                (*Original)->run(Span, makeUniforms(G->Objects[Obj], Values), Want);
+        if (Status St = (*Original)->run(
+                Span, makeUniforms(G->Objects[Obj], Values), Want);
             !St)
           return fail(St.diagnostics());
-        OriginalTimes.push_back(
-            std::chrono::duration<double, std::milli>(
-                std::chrono::steady_clock::now() - T0)
-                .count());
+        OriginalTimes.push_back(std::chrono::duration<double, std::milli>(
+                                    std::chrono::steady_clock::now() - T0)
+                                    .count());
         Verified &= matchesOriginal(S, Span, Want);
       }
       if (Status St = S.resetValues(); !St)
@@ -160,9 +161,9 @@ int runDemo(const DemoOptions &O) {
     for (double Amplitude : {12.0, 6.0}) {
       if (Status St = S.setValue("amplitude", Amplitude); !St)
         return fail(St.diagnostics());
-      std::string Path =
-          (std::filesystem::path(O.OutDir) / ("plate" + std::to_string(Plate++) + ".png"))
-              .string();
+      std::string Path = (std::filesystem::path(O.OutDir) /
+                          ("plate" + std::to_string(Plate++) + ".png"))
+                             .string();
       if (Status St = writeImage(Path, S.image()); !St)
         return fail(St.diagnostics());
       printf("%s %s: floor amplitude %g (%s %.3f ms)\n",
@@ -176,9 +177,10 @@ int runDemo(const DemoOptions &O) {
          "from memory\n",
          St.Compiles, St.DiskHits,
          E.cacheDir().empty() ? "off" : E.cacheDir().c_str(), St.MemoryHits);
-  printf("%s\n", AllVerified ? "every image verified bit for bit against the "
-                               "unspecialized shader"
-                             : "SOME IMAGES DIFFER from the unspecialized shader");
+  printf("%s\n", AllVerified
+                     ? "every image verified bit for bit against the "
+                       "unspecialized shader"
+                     : "SOME IMAGES DIFFER from the unspecialized shader");
   return AllVerified ? 0 : 1;
 }
 

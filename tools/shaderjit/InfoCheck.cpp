@@ -55,6 +55,5 @@ int runCheck(const std::vector<std::string> &Paths) {
   return Status;
 }
 
-
 } // namespace tool
 } // namespace shaderjit

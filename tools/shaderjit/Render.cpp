@@ -17,7 +17,6 @@
 namespace shaderjit {
 namespace tool {
 
-
 int runRender(const RenderOptions &O) {
   auto T0 = std::chrono::steady_clock::now();
   auto S = loadSceneOrDefault(O.ScenePath);
@@ -35,23 +34,25 @@ int runRender(const RenderOptions &O) {
       return fail(St.diagnostics());
   }
   bool Verbose = isatty(STDERR_FILENO) || G->pixelCount() > 1000000;
-  auto Img = shadeOriginal(*G, *Shading, {}, [&](size_t K, const std::string &N) {
-    if (Verbose)
-      std::cerr << "shading object " << K + 1 << "/" << Shading->size() << " '"
-                << N << "'\n";
-  });
+  auto Img =
+      shadeOriginal(*G, *Shading, {}, [&](size_t K, const std::string &N) {
+        if (Verbose)
+          std::cerr << "shading object " << K + 1 << "/" << Shading->size()
+                    << " '" << N << "'\n";
+      });
   if (!Img)
     return fail(Img.diagnostics());
   Status St = writeImage(O.Output, *Img);
   if (!St)
     return fail(St.diagnostics());
-  double Secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
+  double Secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+          .count();
   std::cout << "wrote " << O.Output << " (" << G->Width << "x" << G->Height
             << ", " << G->Objects.size() << " objects) in "
             << formatNumber(Secs) << " s\n";
   return 0;
 }
-
 
 } // namespace tool
 } // namespace shaderjit

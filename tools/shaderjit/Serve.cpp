@@ -49,9 +49,9 @@ int runServe(const ServeOptions &O) {
       H > viewer::MaxSide)
     return fail({Diagnostic::error("--width", "the viewer's largest image "
                                               "is 3840x2160 pixels")});
-  std::string SceneName =
-      O.ScenePath.empty() ? "the default scene (Plate 1)"
-                          : fs::path(O.ScenePath).filename().string();
+  std::string SceneName = O.ScenePath.empty()
+                              ? "the default scene (Plate 1)"
+                              : fs::path(O.ScenePath).filename().string();
 
   std::signal(SIGPIPE, SIG_IGN);
   KernelConfig Kernel;
@@ -70,9 +70,8 @@ int runServe(const ServeOptions &O) {
     return fail({Diagnostic::error(
         "--port", "cannot listen on " + O.Host + ":" + std::to_string(O.Port) +
                       " (in use, or the address is not this machine's)")});
-  std::string HostPart = O.Host.find(':') != std::string::npos
-                             ? "[" + O.Host + "]"
-                             : O.Host;
+  std::string HostPart =
+      O.Host.find(':') != std::string::npos ? "[" + O.Host + "]" : O.Host;
   std::cout << "shaderjit viewer: " << SceneName << ", " << W << "x" << H
             << "\nserving on http://" << HostPart << ":" << Port << "/"
             << std::endl;

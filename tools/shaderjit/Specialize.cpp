@@ -93,17 +93,16 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
     const CacheSlotInfo &Slot = Info.Slots[K];
     for (size_t V = 0; V < Slot.Values.size(); ++V) {
       auto [Line, Col] = Slot.Locations[V];
-      std::string Where = Line ? "line " + std::to_string(Line) + ":" +
-                                     std::to_string(Col)
-                               : "";
+      std::string Where =
+          Line ? "line " + std::to_string(Line) + ":" + std::to_string(Col)
+               : "";
       printf("  slot %zu  %-6s %u B  %-12s %s\n", K, Slot.Type.c_str(),
              Slot.ElemBytes, Where.c_str(), Slot.Instructions[V].c_str());
       if (Line && Line <= Lines.size()) {
         std::string Text = Lines[Line - 1];
         size_t First = Text.find_first_not_of(" \t");
-        printf("            %s\n", First == std::string::npos
-                                        ? ""
-                                        : Text.substr(First).c_str());
+        printf("            %s\n",
+               First == std::string::npos ? "" : Text.substr(First).c_str());
       }
     }
   }
@@ -118,7 +117,6 @@ int runSpecialize(const std::string &Path, const std::vector<std::string> &Raw,
            Info.ReaderIR.c_str());
   return 0;
 }
-
 
 } // namespace tool
 } // namespace shaderjit

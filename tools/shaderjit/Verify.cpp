@@ -125,15 +125,15 @@ int runVerify(const VerifyOptions &O) {
     if (O.Fast || O.Reassociate)
       printf("  %-28s %zu pixel samples, max error %.3g (%.3g ULP, %zu "
              "differ)\n",
-             Name.c_str(), C.Pixels, C.MaxAbsError, C.MaxUlpError,
-             C.Differing);
+             Name.c_str(), C.Pixels, C.MaxAbsError, C.MaxUlpError, C.Differing);
     else
       printf("  %-28s %s: %zu pixel samples, %zu differ%s\n", Name.c_str(),
              Ok ? "verified" : "MISMATCH", C.Pixels, C.Differing,
              (*Spec)->info().Unspecialized ? " (not split)" : "");
   }
-  printf("%s\n", AllOk ? "ok" : "FAILED: loader and reader differ from the "
-                                "original shader");
+  printf("%s\n", AllOk ? "ok"
+                       : "FAILED: loader and reader differ from the "
+                         "original shader");
   return AllOk ? 0 : 1;
 }
 

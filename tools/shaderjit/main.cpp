@@ -47,15 +47,17 @@ int main(int Argc, char **Argv) {
   RenderOptions R;
   auto *Render = App.add_subcommand(
       "render", "Render a scene through the unspecialized shaders");
-  Render->add_option("scene", R.ScenePath,
-                     "Scene file (JSON); the built-in default scene if omitted");
+  Render->add_option(
+      "scene", R.ScenePath,
+      "Scene file (JSON); the built-in default scene if omitted");
   Render->add_option("-o,--output", R.Output, "Image to write (.png or .exr)")
       ->capture_default_str();
   Render->add_option("--gbuffer", R.GBufferPath,
                      "Also write the G-buffer as OpenEXR");
   Render->add_option("--width", R.Width, "Image width (default: the scene's)")
       ->check(ImageSide);
-  Render->add_option("--height", R.Height, "Image height (default: the scene's)")
+  Render
+      ->add_option("--height", R.Height, "Image height (default: the scene's)")
       ->check(ImageSide);
   Render->add_option("--set", R.Sets, "Set a parameter: OBJECT.PARAM=VALUE");
 
@@ -105,8 +107,9 @@ int main(int Argc, char **Argv) {
   Verify->add_option("--samples", V.Samples, "Value samples per set")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  Verify->add_option("--random-sets", V.RandomSets,
-                     "Also check this many random parameter sets")
+  Verify
+      ->add_option("--random-sets", V.RandomSets,
+                   "Also check this many random parameter sets")
       ->check(CLI::Range(0, 100000));
   Verify->add_option("--mode", Mode, "exact or fast")
       ->check(CLI::IsMember({"exact", "fast"}))
@@ -119,12 +122,13 @@ int main(int Argc, char **Argv) {
   auto *Bench = App.add_subcommand(
       "bench", "The paper's Table 1 and Figures 7-8: time original, loader "
                "and reader for every parameter of Phong and Texture");
-  auto *BenchW = Bench->add_option("--width", B.Width,
-                                   "One image size only (default: 320x243 "
-                                   "and 1920x1080)")
+  auto *BenchW = Bench
+                     ->add_option("--width", B.Width,
+                                  "One image size only (default: 320x243 "
+                                  "and 1920x1080)")
                      ->check(ImageSide);
-  auto *BenchH = Bench->add_option("--height", B.Height, "With --width")
-                     ->check(ImageSide);
+  auto *BenchH =
+      Bench->add_option("--height", B.Height, "With --width")->check(ImageSide);
   BenchW->needs(BenchH);
   BenchH->needs(BenchW);
   Bench->add_option("--runs", B.Runs, "Timed runs per kernel (median)")
@@ -144,20 +148,22 @@ int main(int Argc, char **Argv) {
   Serve->add_option("--port", SV.Port, "Port to listen on (0: any free one)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  Serve->add_option("--host", SV.Host,
-                    "Address to listen on (the loopback unless you say so)")
+  Serve
+      ->add_option("--host", SV.Host,
+                   "Address to listen on (the loopback unless you say so)")
       ->capture_default_str();
   Serve->add_option("--width", SV.Width, "Image width (default: the scene's)")
       ->check(CLI::Range(1, 4096));
-  Serve->add_option("--height", SV.Height,
-                    "Image height (default: the scene's)")
+  Serve
+      ->add_option("--height", SV.Height, "Image height (default: the scene's)")
       ->check(CLI::Range(1, 4096));
   Serve->add_option("--shaders", SV.ShadersDir,
                     "Folder of shader files the page may open (default: the "
                     "scene's folder)");
-  Serve->add_option("--max-sessions", SV.MaxSessions,
-                    "Sessions (tabs) kept at once; the least recently used "
-                    "goes first")
+  Serve
+      ->add_option("--max-sessions", SV.MaxSessions,
+                   "Sessions (tabs) kept at once; the least recently used "
+                   "goes first")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   Serve->add_flag("--reassociate", SV.Reassociate,

@@ -48,8 +48,8 @@ public:
 };
 
 struct CrossCheck {
-  unsigned NumDivergent = 0;  ///< Values and terminators UI marks divergent.
-  unsigned NumDependent = 0;  ///< The same for our analysis.
+  unsigned NumDivergent = 0; ///< Values and terminators UI marks divergent.
+  unsigned NumDependent = 0; ///< The same for our analysis.
   std::vector<std::string> Missed; ///< Divergent in UI, independent in ours.
 };
 
@@ -207,7 +207,8 @@ TEST(UniformityCrossCheckTest, BranchesAndJoins) {
 }
 
 TEST(UniformityCrossCheckTest, DivergentLoopWithPlainUseAfterIt) {
-  checkIR(testIR("Analysis/Dependence/divergent-loop-plain-use.ll"), /*MinDivergent=*/5);
+  checkIR(testIR("Analysis/Dependence/divergent-loop-plain-use.ll"),
+          /*MinDivergent=*/5);
 }
 
 // Regression, see test/Analysis/Dependence/divergent-loop-lcssa-exit.ll.

@@ -57,14 +57,15 @@ void expectPositive(const Json &Row, const char *Key,
 }
 
 TEST(BenchTest, QuickRunReportsEveryColumnForEveryParameter) {
-  std::string Dir = (std::filesystem::temp_directory_path() /
-                     "shaderjit-benchtest-XXXXXX")
-                        .string();
+  std::string Dir =
+      (std::filesystem::temp_directory_path() / "shaderjit-benchtest-XXXXXX")
+          .string();
   ASSERT_NE(mkdtemp(Dir.data()), nullptr);
   std::string Output;
   int Status = runCommand(std::string("'") + SHADERJIT_TOOL +
                               "' bench --quick --width 48 --height 36 "
-                              "--runs 3 --out '" + Dir + "'",
+                              "--runs 3 --out '" +
+                              Dir + "'",
                           Output);
   ASSERT_EQ(Status, 0) << Output;
 
@@ -100,9 +101,8 @@ TEST(BenchTest, QuickRunReportsEveryColumnForEveryParameter) {
         std::string W = Where + "." + Mode;
         for (const char *K : {"original_ms", "loader_ms", "reader_ms"})
           expectStats(M[K], W + "." + K);
-        for (const char *K :
-             {"ratio", "loader_over_original", "floor_ms", "reader_over_floor",
-              "reader_min_over_floor"})
+        for (const char *K : {"ratio", "loader_over_original", "floor_ms",
+                              "reader_over_floor", "reader_min_over_floor"})
           expectPositive(M, K, W);
         for (const char *K : {"bytes_per_pixel", "reader_input_bytes"})
           EXPECT_TRUE(M.contains(K) && M[K].is_number_unsigned()) << W << K;

@@ -62,15 +62,16 @@ TEST_P(DialectTest, RejectedWithTheExpectedDiagnostic) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Corpus, DialectTest, ::testing::ValuesIn(loadExpectations()),
-    [](const ::testing::TestParamInfo<Expectation> &Info) {
-      std::string N = Info.param.File.substr(0, Info.param.File.size() - 2);
-      for (char &C : N)
-        if (!isalnum(static_cast<unsigned char>(C)))
-          C = '_';
-      return N;
-    });
+INSTANTIATE_TEST_SUITE_P(Corpus, DialectTest,
+                         ::testing::ValuesIn(loadExpectations()),
+                         [](const ::testing::TestParamInfo<Expectation> &Info) {
+                           std::string N = Info.param.File.substr(
+                               0, Info.param.File.size() - 2);
+                           for (char &C : N)
+                             if (!isalnum(static_cast<unsigned char>(C)))
+                               C = '_';
+                           return N;
+                         });
 
 TEST(DialectCorpusTest, HasAtLeastTwentyCases) {
   EXPECT_GE(loadExpectations().size(), 20u);

@@ -31,9 +31,9 @@ TEST(FrontendTest, AcceptsFigureOneWithItsTenParametersInOrder) {
     Names.push_back(P.Name);
     EXPECT_EQ(P.Type, ParamInfo::Kind::Double);
   }
-  EXPECT_EQ(Names, (std::vector<std::string>{"red", "green", "blue",
-                                             "specular", "ks", "kd",
-                                             "ambient", "lx", "ly", "lz"}));
+  EXPECT_EQ(Names,
+            (std::vector<std::string>{"red", "green", "blue", "specular", "ks",
+                                      "kd", "ambient", "lx", "ly", "lz"}));
 }
 
 TEST(FrontendTest, ReadsParameterMetadata) {
@@ -106,8 +106,10 @@ TEST(FrontendTest, CanonicalFormIsScalarSSAWithPureCallsOnly) {
   ASSERT_NE(F, nullptr);
   EXPECT_EQ(F->arg_size(), shadeabi::ArgFirstParam + 10);
   EXPECT_FALSE(llvm::verifyFunction(*F, &llvm::errs()));
-  EXPECT_TRUE(F->getAttributes().hasParamAttr(shadeabi::ArgDepth, shadeabi::PixelAttr));
-  EXPECT_FALSE(F->getAttributes().hasParamAttr(shadeabi::ArgEye, shadeabi::PixelAttr));
+  EXPECT_TRUE(
+      F->getAttributes().hasParamAttr(shadeabi::ArgDepth, shadeabi::PixelAttr));
+  EXPECT_FALSE(
+      F->getAttributes().hasParamAttr(shadeabi::ArgEye, shadeabi::PixelAttr));
   // pow is shaderjit's own library, inlined: what remains of calls are the
   // exact intrinsics (sqrt, fabs, floor, ...), never a transcendental one.
   for (llvm::Instruction &I : llvm::instructions(*F)) {

@@ -69,20 +69,32 @@ TEST(ShaderGeneratorTest, ShadersCompileWithTheirParameters) {
 TEST(ShaderGeneratorTest, ShadersCoverTheDialect) {
   // Each construct appears in some of the first 200 shaders.
   const char *Constructs[] = {
-      "while (", "do {", "for (int ", " ? ", "} else {", "} else if (",
-      "return;", "noise(", "VecNormalize(", "VecCross(", "VecDot(",
-      "trans_vector(model_inverse, world_position)", "pow(fabs(",
-      "sqrt(fabs(", "smoothstep(", "mix(", "clamp(", "floor(", "exp(clamp(",
-      "fmin(", "fmax(", "sin(", "cos(", "atan2(", "asin(clamp(", "tan(", "fz_int(", "bool ", " % ",
-      "(i % ", "(j % ", "depth * ", "double fzh", "int fzh", "Vec fzh",
-      "SetPixelColor(j, i, rgb, dib);", "+= ", ".x = "};
+      "while (",       "do {",
+      "for (int ",     " ? ",
+      "} else {",      "} else if (",
+      "return;",       "noise(",
+      "VecNormalize(", "VecCross(",
+      "VecDot(",       "trans_vector(model_inverse, world_position)",
+      "pow(fabs(",     "sqrt(fabs(",
+      "smoothstep(",   "mix(",
+      "clamp(",        "floor(",
+      "exp(clamp(",    "fmin(",
+      "fmax(",         "sin(",
+      "cos(",          "atan2(",
+      "asin(clamp(",   "tan(",
+      "fz_int(",       "bool ",
+      " % ",           "(i % ",
+      "(j % ",         "depth * ",
+      "double fzh",    "int fzh",
+      "Vec fzh",       "SetPixelColor(j, i, rgb, dib);",
+      "+= ",           ".x = "};
   std::set<std::string> Missing(std::begin(Constructs), std::end(Constructs));
   unsigned IntParams = 0, DoubleParams = 0;
   for (uint64_t Seed = 1; Seed <= 200; ++Seed) {
     GeneratedShader G = generateShader(Seed);
     for (auto It = Missing.begin(); It != Missing.end();)
       It = G.Source.find(*It) != std::string::npos ? Missing.erase(It)
-                                                    : std::next(It);
+                                                   : std::next(It);
     for (const GeneratedParam &P : G.Params)
       (P.IsInt ? IntParams : DoubleParams) += 1;
     // The reducer's loop-termination check holds on every generated shader
@@ -95,8 +107,8 @@ TEST(ShaderGeneratorTest, ShadersCoverTheDialect) {
       if (Rest.rfind("(1.0 + fabs(", 0) == 0)
         continue;
       const char *Num = Rest.c_str() + (Rest[0] == '(' ? 1 : 0);
-      EXPECT_NE(std::strtod(Num, nullptr), 0.0) << "seed " << Seed << ": "
-                                                << Rest;
+      EXPECT_NE(std::strtod(Num, nullptr), 0.0)
+          << "seed " << Seed << ": " << Rest;
     }
   }
   for (const std::string &M : Missing)
@@ -186,13 +198,13 @@ TEST(DifferentialTest, SetsDifferOnlyInTheirParameters) {
 }
 
 TEST(ReducerTest, LoopsMustKeepTheirStep) {
-  EXPECT_TRUE(loopsTerminate({"int w1 = 0;", "while (w1 < 3) {", "  x = 1;",
-                              "  w1 = w1 + 1;", "}"}));
-  EXPECT_TRUE(loopsTerminate({"while (d < 2.0 && w1 < 3) {", "w1 = w1 + 1;",
-                              "}"}));
+  EXPECT_TRUE(loopsTerminate(
+      {"int w1 = 0;", "while (w1 < 3) {", "  x = 1;", "  w1 = w1 + 1;", "}"}));
+  EXPECT_TRUE(
+      loopsTerminate({"while (d < 2.0 && w1 < 3) {", "w1 = w1 + 1;", "}"}));
   // The step under an if: the loop might not terminate.
-  EXPECT_FALSE(loopsTerminate({"while (w1 < 3) {", "if (c) {", "x = 1;",
-                               "w1 = w1 + 1;", "}", "}"}));
+  EXPECT_FALSE(loopsTerminate(
+      {"while (w1 < 3) {", "if (c) {", "x = 1;", "w1 = w1 + 1;", "}", "}"}));
   // No step at all, or the step of another counter.
   EXPECT_FALSE(loopsTerminate({"while (w1 < 3) {", "x = 1;", "}"}));
   EXPECT_FALSE(loopsTerminate({"while (w1 < 3) {", "w2 = w2 + 1;", "}"}));
@@ -200,8 +212,8 @@ TEST(ReducerTest, LoopsMustKeepTheirStep) {
   EXPECT_FALSE(loopsTerminate({"while (w1 < n) {", "w1 = w1 + 1;", "}"}));
   // do loops: the closer carries the bound; it must close a do.
   EXPECT_TRUE(loopsTerminate({"do {", "w3 = w3 + 1;", "} while (w3 < 4);"}));
-  EXPECT_FALSE(loopsTerminate({"if (c) {", "w3 = w3 + 1;",
-                               "} while (w3 < 4);"}));
+  EXPECT_FALSE(
+      loopsTerminate({"if (c) {", "w3 = w3 + 1;", "} while (w3 < 4);"}));
   EXPECT_FALSE(loopsTerminate({"do {", "w3 = w3 + 1;", "}"}));
   // Unbalanced.
   EXPECT_FALSE(loopsTerminate({"if (c) {"}));

@@ -70,11 +70,11 @@ TEST(PhongReferenceTest, JITEqualsTheCppReferenceBitForBit) {
     ASSERT_EQ(Out.R.size(), Span.size());
     size_t Mismatches = 0;
     for (size_t I = 0; I < Span.size(); ++I) {
-      phongref::V3 Ref = phongref::phong(
-          Span.I[I], Span.J[I],
-          {G.EyePosition.X, G.EyePosition.Y, G.EyePosition.Z},
-          {Span.NormalX[I], Span.NormalY[I], Span.NormalZ[I]}, Span.Depth[I],
-          G.ViewInverse.data(), P.data());
+      phongref::V3 Ref =
+          phongref::phong(Span.I[I], Span.J[I],
+                          {G.EyePosition.X, G.EyePosition.Y, G.EyePosition.Z},
+                          {Span.NormalX[I], Span.NormalY[I], Span.NormalZ[I]},
+                          Span.Depth[I], G.ViewInverse.data(), P.data());
       Mismatches += !sameBits(Ref.X, Out.R[I]) || !sameBits(Ref.Y, Out.G[I]) ||
                     !sameBits(Ref.Z, Out.B[I]);
     }

@@ -6,8 +6,8 @@
 ///
 //===----------------------------------------------------------------------===//
 
-#include "shaderjit/Diagnostic.h"
 #include "shaderjit/GBuffer.h"
+#include "shaderjit/Diagnostic.h"
 
 #include <gtest/gtest.h>
 
@@ -38,8 +38,8 @@ TEST(MatrixTest, IdentityAndMultiply) {
 }
 
 TEST(MatrixTest, InvertGeneral) {
-  Mat4 M = {0.5, -1.25, 2, 3,  0.75, 0.1, -0.3, -2, //
-            1.5, 2.5,   0.2, 1, 0.01, 0.02, 0.3, 1.7};
+  Mat4 M = {0.5, -1.25, 2,   3, 0.75, 0.1,  -0.3, -2, //
+            1.5, 2.5,   0.2, 1, 0.01, 0.02, 0.3,  1.7};
   Mat4 Inv;
   ASSERT_TRUE(invert(M, Inv));
   EXPECT_LT(maxError(multiply(M, Inv), identityMatrix()), 1e-13);
@@ -137,7 +137,8 @@ TEST(DiagnosticTest, FormatsLikeClang) {
   EXPECT_EQ(N.str(), "s.json: note: hm");
   EXPECT_FALSE(hasErrors({W, N}));
   EXPECT_TRUE(hasErrors({W, Diagnostic::error("x", "y")}));
-  EXPECT_EQ(formatDiagnostics({W, N}), "s.json: warning: hm\ns.json: note: hm\n");
+  EXPECT_EQ(formatDiagnostics({W, N}),
+            "s.json: warning: hm\ns.json: note: hm\n");
 }
 
 TEST(DiagnosticTest, ResultHoldsValueOrDiagnostics) {

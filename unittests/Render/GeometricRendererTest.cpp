@@ -38,7 +38,8 @@ Scene sphereScene(int W, int H) {
   S.Cam.FovY = 40;
   S.Cam.Width = W;
   S.Cam.Height = H;
-  S.Objects.push_back(object("ball", SceneObject::Shape::Sphere, identityMatrix()));
+  S.Objects.push_back(
+      object("ball", SceneObject::Shape::Sphere, identityMatrix()));
   return S;
 }
 
@@ -161,7 +162,8 @@ TEST(GeometricRendererTest, PlaneSeenFromBelowFacesTheEye) {
   S.Cam.Up = {0, 0, 1};
   S.Cam.Width = 9;
   S.Cam.Height = 9;
-  S.Objects.push_back(object("floor", SceneObject::Shape::Plane, identityMatrix()));
+  S.Objects.push_back(
+      object("floor", SceneObject::Shape::Plane, identityMatrix()));
   Result<GBuffer> G = renderGBuffer(S);
   ASSERT_TRUE(bool(G)) << G.message();
   size_t P = 4 * 9 + 4;
@@ -178,7 +180,8 @@ TEST(GeometricRendererTest, PlaneIsClippedToTheQuad) {
   S.Cam.FovY = 90;
   S.Cam.Width = 40;
   S.Cam.Height = 40;
-  S.Objects.push_back(object("quad", SceneObject::Shape::Plane, identityMatrix()));
+  S.Objects.push_back(
+      object("quad", SceneObject::Shape::Plane, identityMatrix()));
   Result<GBuffer> G = renderGBuffer(S);
   ASSERT_TRUE(bool(G)) << G.message();
   // The quad spans [-1, 1] at distance 4 under a 90 degree field: the
@@ -202,8 +205,8 @@ TEST(GeometricRendererTest, BoxFaceAndRotatedBoxNormals) {
   // Rotated 45 degrees about y: the centre ray meets the vertical edge; a
   // pixel to the right sees the face whose normal is (1, 0, 1)/sqrt 2.
   const double C = std::sqrt(0.5);
-  S.Objects[0].Transform = {0.5 * C, 0, 0.5 * C, 0, 0, 0.5, 0, 0,
-                            -0.5 * C, 0, 0.5 * C, 0, 0, 0, 0, 1};
+  S.Objects[0].Transform = {0.5 * C,  0, 0.5 * C, 0, 0, 0.5, 0, 0,
+                            -0.5 * C, 0, 0.5 * C, 0, 0, 0,   0, 1};
   G = renderGBuffer(S);
   ASSERT_TRUE(bool(G)) << G.message();
   P = 25 * 51 + 30;
@@ -249,8 +252,8 @@ TEST(GeometricRendererTest, MeshCubeMatchesAnalyticBox) {
   Scene S = sphereScene(64, 48);
   S.Cam.Eye = {2.5, 3, 6};
   const double C = std::cos(0.3), Sn = std::sin(0.3);
-  Mat4 M = {0.8 * C, 0, 0.8 * Sn, 0.1, 0, 0.8, 0, 0, -0.8 * Sn, 0, 0.8 * C, 0,
-            0,       0, 0,        1};
+  Mat4 M = {0.8 * C,   0, 0.8 * Sn, 0.1, 0, 0.8, 0, 0,
+            -0.8 * Sn, 0, 0.8 * C,  0,   0, 0,   0, 1};
   S.Objects[0].Kind = SceneObject::Shape::Box;
   S.Objects[0].Transform = M;
   Scene SM = S;
@@ -320,7 +323,8 @@ TEST(GeometricRendererTest, ObjectGeometryMatrices) {
   const ObjectGeometry &O = G->Objects[0];
   EXPECT_EQ(O.Name, "ball");
   EXPECT_EQ(O.EyePosition.Z, 5);
-  Mat4 ModelInverse = {0.5, 0, 0, -0.5, 0, 0.5, 0, -1, 0, 0, 0.5, -1.5, 0, 0, 0, 1};
+  Mat4 ModelInverse = {0.5, 0, 0,   -0.5, 0, 0.5, 0, -1,
+                       0,   0, 0.5, -1.5, 0, 0,   0, 1};
   EXPECT_EQ(O.ModelInverse, ModelInverse);
   Mat4 ShadeInverse = {1, 0, 0, -1, 0, 1, 0, -2, 0, 0, 1, -3, 0, 0, 0, 1};
   EXPECT_EQ(O.ShadeInverse, ShadeInverse);
@@ -356,18 +360,23 @@ void checkReconstruction(const Scene &S, const GBuffer &G) {
       // Unit normals facing the eye.
       ASSERT_NEAR(normalLength(G, P), 1.0f, 1e-6) << I << "," << J;
       Vec3 Dir = Cam.dir(I, J);
-      double Facing = Dir.X * G.NormalX[P] + Dir.Y * G.NormalY[P] + Dir.Z * G.NormalZ[P];
+      double Facing =
+          Dir.X * G.NormalX[P] + Dir.Y * G.NormalY[P] + Dir.Z * G.NormalZ[P];
       const SceneObject &Obj = S.Objects[Id - 1];
       if (Obj.Kind != SceneObject::Shape::Mesh)
         ASSERT_LE(Facing, 1e-6) << Obj.Name << " " << I << "," << J;
       Vec3 Local = transformPoint(O.ModelInverse, World);
       // float depth: about 6e-8 relative along the ray.
-      double Tol = 2e-7 * Scale * std::sqrt(O.ModelInverse[0] * O.ModelInverse[0] +
-                                           O.ModelInverse[1] * O.ModelInverse[1] +
-                                           O.ModelInverse[2] * O.ModelInverse[2]) * 4;
+      double Tol = 2e-7 * Scale *
+                   std::sqrt(O.ModelInverse[0] * O.ModelInverse[0] +
+                             O.ModelInverse[1] * O.ModelInverse[1] +
+                             O.ModelInverse[2] * O.ModelInverse[2]) *
+                   4;
       switch (Obj.Kind) {
       case SceneObject::Shape::Sphere:
-        ASSERT_NEAR(std::sqrt(Local.X * Local.X + Local.Y * Local.Y + Local.Z * Local.Z), 1, Tol)
+        ASSERT_NEAR(std::sqrt(Local.X * Local.X + Local.Y * Local.Y +
+                              Local.Z * Local.Z),
+                    1, Tol)
             << Obj.Name << " " << I << "," << J;
         break;
       case SceneObject::Shape::Plane:
@@ -376,7 +385,9 @@ void checkReconstruction(const Scene &S, const GBuffer &G) {
         ASSERT_LE(std::fabs(Local.Z), 1 + Tol);
         break;
       case SceneObject::Shape::Box:
-        ASSERT_NEAR(std::max({std::fabs(Local.X), std::fabs(Local.Y), std::fabs(Local.Z)}), 1, Tol)
+        ASSERT_NEAR(std::max({std::fabs(Local.X), std::fabs(Local.Y),
+                              std::fabs(Local.Z)}),
+                    1, Tol)
             << Obj.Name;
         break;
       default:
@@ -436,7 +447,8 @@ TEST(GeometricRendererTest, AbsurdSizesAreRejectedUpFront) {
   Scene S = sphereScene(10, 10);
   Result<GBuffer> G = renderGBuffer(S, 1000000, 1000000);
   ASSERT_FALSE(bool(G));
-  EXPECT_TRUE(mentions(G.diagnostics(), "1000000x1000000 pixels would need 20 TB"))
+  EXPECT_TRUE(
+      mentions(G.diagnostics(), "1000000x1000000 pixels would need 20 TB"))
       << G.message();
   G = renderGBuffer(S, -5, 10);
   ASSERT_FALSE(bool(G));
@@ -465,7 +477,8 @@ TEST(GeometricRendererTest, RejectsBadScenesBuiltInCode) {
   S.Objects[0].Mesh.Triangles = {0, 1, 3};
   G = renderGBuffer(S);
   ASSERT_FALSE(bool(G));
-  EXPECT_TRUE(mentions(G.diagnostics(), "index 3 is out of range")) << G.message();
+  EXPECT_TRUE(mentions(G.diagnostics(), "index 3 is out of range"))
+      << G.message();
 
   S.Objects[0].Mesh.Triangles.clear();
   G = renderGBuffer(S);

@@ -32,7 +32,8 @@ double srgbDecode(double E) {
   return E <= 0.04045 ? E / 12.92 : std::pow((E + 0.055) / 1.055, 2.4);
 }
 
-template <typename T> bool bitEqual(const std::vector<T> &A, const std::vector<T> &B) {
+template <typename T>
+bool bitEqual(const std::vector<T> &A, const std::vector<T> &B) {
   return A.size() == B.size() &&
          std::memcmp(A.data(), B.data(), A.size() * sizeof(T)) == 0;
 }
@@ -98,8 +99,8 @@ TEST(ImageIOTest, SRGBEncoderIsEncodeSRGB) {
     for (uint32_t B = H - 64; B <= H + 64; ++B)
       Check(B);
   }
-  for (float V : {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), 1e-45f,
-                  -1.0f, INFINITY, -INFINITY, NAN})
+  for (float V : {0.0f, -0.0f, 1.0f, std::nextafter(1.0f, 0.0f), 1e-45f, -1.0f,
+                  INFINITY, -INFINITY, NAN})
     EXPECT_EQ(Enc(V), encodeSRGB(V)) << V;
   EXPECT_EQ(encodeSRGB(0.5f), 188);
   EXPECT_EQ(encodeSRGB(NAN), 0);
@@ -191,8 +192,10 @@ TEST(ImageIOTest, GBufferChannelLayout) {
   auto In = OIIO::ImageInput::open(Path);
   ASSERT_TRUE(In);
   const OIIO::ImageSpec &Spec = In->spec();
-  std::set<std::string> Names(Spec.channelnames.begin(), Spec.channelnames.end());
-  EXPECT_EQ(Names, (std::set<std::string>{"depth", "Z", "N.X", "N.Y", "N.Z", "objectId"}));
+  std::set<std::string> Names(Spec.channelnames.begin(),
+                              Spec.channelnames.end());
+  EXPECT_EQ(Names, (std::set<std::string>{"depth", "Z", "N.X", "N.Y", "N.Z",
+                                          "objectId"}));
   int Z = -1, Depth = -1;
   for (int C = 0; C < Spec.nchannels; ++C) {
     const std::string &N = Spec.channelnames[C];
@@ -206,17 +209,21 @@ TEST(ImageIOTest, GBufferChannelLayout) {
   }
   ASSERT_GE(Z, 0);
   std::vector<float> ZPlane(G.pixelCount()), DPlane(G.pixelCount());
-  ASSERT_TRUE(In->read_image(0, 0, Z, Z + 1, OIIO::TypeDesc::FLOAT, ZPlane.data()));
-  ASSERT_TRUE(In->read_image(0, 0, Depth, Depth + 1, OIIO::TypeDesc::FLOAT, DPlane.data()));
+  ASSERT_TRUE(
+      In->read_image(0, 0, Z, Z + 1, OIIO::TypeDesc::FLOAT, ZPlane.data()));
+  ASSERT_TRUE(In->read_image(0, 0, Depth, Depth + 1, OIIO::TypeDesc::FLOAT,
+                             DPlane.data()));
   for (size_t P = 0; P < G.pixelCount(); ++P) {
     EXPECT_EQ(DPlane[P], G.Depth[P]);
     EXPECT_EQ(ZPlane[P], float(1.0 / G.Depth[P])) << "Z is the camera distance";
   }
   EXPECT_EQ(Spec.get_int_attribute("shaderjit:objectCount"), 5);
   EXPECT_EQ(Spec.get_string_attribute("shaderjit:object1:name"), "floor");
-  const OIIO::ParamValue *M = Spec.find_attribute("shaderjit:object1:viewInverse");
+  const OIIO::ParamValue *M =
+      Spec.find_attribute("shaderjit:object1:viewInverse");
   ASSERT_TRUE(M);
-  EXPECT_EQ(M->type(), OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, OIIO::TypeDesc::MATRIX44));
+  EXPECT_EQ(M->type(),
+            OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, OIIO::TypeDesc::MATRIX44));
   EXPECT_TRUE(Spec.find_attribute("worldToCamera", OIIO::TypeMatrix));
   EXPECT_TRUE(Spec.find_attribute("worldToNDC", OIIO::TypeMatrix));
 }
@@ -241,14 +248,16 @@ void writeExr(const std::string &Path, int W, int H,
   auto Out = OIIO::ImageOutput::create(Path);
   ASSERT_TRUE(Out);
   ASSERT_TRUE(Out->open(Path, Spec)) << Out->geterror();
-  ASSERT_TRUE(Out->write_image(OIIO::TypeDesc::FLOAT, Data.data())) << Out->geterror();
+  ASSERT_TRUE(Out->write_image(OIIO::TypeDesc::FLOAT, Data.data()))
+      << Out->geterror();
   ASSERT_TRUE(Out->close());
 }
 
 /// The standard EXR camera attributes of a camera, computed from
 /// docs/gbuffer.md: Imath row-vector matrices, camera space (right, up,
 /// forward), NDC (0,0) top-left to (1,1) bottom-right.
-std::vector<std::pair<std::string, Mat4>> cameraAttributes(const Camera &Cam, int W, int H) {
+std::vector<std::pair<std::string, Mat4>> cameraAttributes(const Camera &Cam,
+                                                           int W, int H) {
   TestCamera C(Cam, W, H);
   double E[3] = {double(C.Eye[0]), double(C.Eye[1]), double(C.Eye[2])};
   const long double *Axes[3] = {C.Right, C.Up, C.Fwd};
@@ -262,10 +271,22 @@ std::vector<std::pair<std::string, Mat4>> cameraAttributes(const Camera &Cam, in
     W2C[R * 4 + 3] = T;
   }
   double A = double(C.A), B = double(C.B), Cc = double(C.C), Ee = double(C.E);
-  Mat4 CamToNDC = {1 / (A * W), 0, -B / (A * W), 0,  //
-                   0, 1 / (Cc * H), -Ee / (Cc * H), 0, //
-                   0, 0, 0, 1, //
-                   0, 0, 1, 0};
+  Mat4 CamToNDC = {1 / (A * W),
+                   0,
+                   -B / (A * W),
+                   0, //
+                   0,
+                   1 / (Cc * H),
+                   -Ee / (Cc * H),
+                   0, //
+                   0,
+                   0,
+                   0,
+                   1, //
+                   0,
+                   0,
+                   1,
+                   0};
   Mat4 W2N = multiply(CamToNDC, W2C);
   auto transpose = [](const Mat4 &M) {
     Mat4 T;
@@ -283,7 +304,8 @@ void expectSameGeometry(const GBuffer &Original, const GBuffer &Imported) {
   ASSERT_EQ(Imported.Width, Original.Width);
   ASSERT_EQ(Imported.Height, Original.Height);
   EXPECT_TRUE(bitEqual(Imported.ObjectId, Original.ObjectId));
-  uint32_t MaxId = *std::max_element(Original.ObjectId.begin(), Original.ObjectId.end());
+  uint32_t MaxId =
+      *std::max_element(Original.ObjectId.begin(), Original.ObjectId.end());
   ASSERT_EQ(Imported.Objects.size(), MaxId);
   EXPECT_EQ(Imported.Objects[0].Name, "object1");
   const ObjectGeometry &A = Original.Objects[0], &B = Imported.Objects[0];
@@ -297,14 +319,16 @@ void expectSameGeometry(const GBuffer &Original, const GBuffer &Imported) {
         EXPECT_EQ(Imported.Depth[P], 0.0f);
         continue;
       }
-      ASSERT_NEAR(Imported.Depth[P], Original.Depth[P], 2e-7 * Original.Depth[P]);
+      ASSERT_NEAR(Imported.Depth[P], Original.Depth[P],
+                  2e-7 * Original.Depth[P]);
       EXPECT_NEAR(Imported.NormalX[P], Original.NormalX[P], 1e-6);
       EXPECT_NEAR(Imported.NormalY[P], Original.NormalY[P], 1e-6);
       EXPECT_NEAR(Imported.NormalZ[P], Original.NormalZ[P], 1e-6);
       double D = Original.Depth[P];
       Vec3 PA = transformPoint(A.ViewInverse, {double(I), double(J), D});
       Vec3 PB = transformPoint(B.ViewInverse, {double(I), double(J), D});
-      ASSERT_LT(distance(PA, PB), 1e-5 * distance(PA, A.EyePosition)) << I << "," << J;
+      ASSERT_LT(distance(PA, PB), 1e-5 * distance(PA, A.EyePosition))
+          << I << "," << J;
     }
 }
 
@@ -323,7 +347,8 @@ TEST(ImageIOTest, ImportsForeignPasses) {
   // Blender's single-layer names, out of order, with passes to ignore.
   std::string Path = T.file("blender.exr");
   writeExr(Path, W, H,
-           {"R", "Normal.Z", "IndexOB", "Depth.Z", "Normal.X", "CryptoObject00.R", "Normal.Y"},
+           {"R", "Normal.Z", "IndexOB", "Depth.Z", "Normal.X",
+            "CryptoObject00.R", "Normal.Y"},
            {&Junk, &G.NormalZ, &Id, &Z, &G.NormalX, &Junk, &G.NormalY}, Attrs);
   Result<GBuffer> R = readGBuffer(Path);
   ASSERT_TRUE(bool(R)) << R.message();
@@ -332,7 +357,8 @@ TEST(ImageIOTest, ImportsForeignPasses) {
   // Multilayer names and a plain Z.
   Path = T.file("layered.exr");
   writeExr(Path, W, H,
-           {"ViewLayer.N.X", "ViewLayer.N.Y", "ViewLayer.N.Z", "Z", "ViewLayer.IndexOB.X"},
+           {"ViewLayer.N.X", "ViewLayer.N.Y", "ViewLayer.N.Z", "Z",
+            "ViewLayer.IndexOB.X"},
            {&G.NormalX, &G.NormalY, &G.NormalZ, &Z, &Id}, Attrs);
   R = readGBuffer(Path);
   ASSERT_TRUE(bool(R)) << R.message();
@@ -351,7 +377,8 @@ TEST(ImageIOTest, ImportWithoutIdsMakesOneObject) {
     Z[P] = float(1.0 / G->Depth[P]);
   std::string Path = T.file("noid.exr");
   writeExr(Path, 32, 24, {"Z", "N.X", "N.Y", "N.Z"},
-           {&Z, &G->NormalX, &G->NormalY, &G->NormalZ}, cameraAttributes(S.Cam, 32, 24));
+           {&Z, &G->NormalX, &G->NormalY, &G->NormalZ},
+           cameraAttributes(S.Cam, 32, 24));
   Result<GBuffer> R = readGBuffer(Path);
   ASSERT_TRUE(bool(R)) << R.message();
   EXPECT_EQ(R->Objects.size(), 1u);
@@ -368,9 +395,11 @@ TEST(ImageIOTest, ImportOfOurFileWithoutItsHeader) {
   ASSERT_TRUE(In);
   OIIO::ImageSpec Spec = In->spec();
   std::vector<float> Data(G.pixelCount() * Spec.nchannels);
-  ASSERT_TRUE(In->read_image(0, 0, 0, Spec.nchannels, OIIO::TypeDesc::FLOAT, Data.data()));
+  ASSERT_TRUE(In->read_image(0, 0, 0, Spec.nchannels, OIIO::TypeDesc::FLOAT,
+                             Data.data()));
   In->close();
-  OIIO::ImageSpec Stripped(Spec.width, Spec.height, Spec.nchannels, OIIO::TypeDesc::FLOAT);
+  OIIO::ImageSpec Stripped(Spec.width, Spec.height, Spec.nchannels,
+                           OIIO::TypeDesc::FLOAT);
   Stripped.channelnames = Spec.channelnames;
   for (int C = 0; C < Spec.nchannels; ++C)
     if (Spec.channelnames[C] == "objectId")
@@ -402,22 +431,26 @@ TEST(ImageIOTest, ForeignWithoutCameraNamesTheAttributes) {
   Result<GBuffer> R = readGBuffer(Path);
   ASSERT_FALSE(bool(R));
   EXPECT_EQ(R.diagnostics()[0].File, Path);
-  EXPECT_TRUE(mentions(R.diagnostics(), "worldToCamera (missing) and worldToNDC (missing)"))
+  EXPECT_TRUE(mentions(R.diagnostics(),
+                       "worldToCamera (missing) and worldToNDC (missing)"))
       << R.message();
 
   Mat4 I = identityMatrix();
-  writeExr(Path, 2, 2, {"Z", "N.X", "N.Y", "N.Z"}, {&P, &P, &P, &P}, {{"worldToCamera", I}});
+  writeExr(Path, 2, 2, {"Z", "N.X", "N.Y", "N.Z"}, {&P, &P, &P, &P},
+           {{"worldToCamera", I}});
   R = readGBuffer(Path);
   ASSERT_FALSE(bool(R));
   EXPECT_TRUE(mentions(R.diagnostics(), "worldToNDC (missing)")) << R.message();
-  EXPECT_FALSE(mentions(R.diagnostics(), "worldToCamera (missing)")) << R.message();
+  EXPECT_FALSE(mentions(R.diagnostics(), "worldToCamera (missing)"))
+      << R.message();
 
   // An orthographic worldToNDC cannot give a pinhole view_inverse.
   writeExr(Path, 2, 2, {"Z", "N.X", "N.Y", "N.Z"}, {&P, &P, &P, &P},
            {{"worldToCamera", I}, {"worldToNDC", I}});
   R = readGBuffer(Path);
   ASSERT_FALSE(bool(R));
-  EXPECT_TRUE(mentions(R.diagnostics(), "worldToNDC: not a perspective projection"))
+  EXPECT_TRUE(
+      mentions(R.diagnostics(), "worldToNDC: not a perspective projection"))
       << R.message();
 }
 
@@ -443,7 +476,8 @@ TEST(ImageIOTest, CorruptHeaderIsDiagnosed) {
   ASSERT_TRUE(In);
   OIIO::ImageSpec Spec = In->spec();
   std::vector<unsigned char> Data(G.pixelCount() * Spec.pixel_bytes(true));
-  ASSERT_TRUE(In->read_image(0, 0, 0, Spec.nchannels, OIIO::TypeDesc::UNKNOWN, Data.data()));
+  ASSERT_TRUE(In->read_image(0, 0, 0, Spec.nchannels, OIIO::TypeDesc::UNKNOWN,
+                             Data.data()));
   In->close();
 
   auto rewrite = [&](const OIIO::ImageSpec &S) {
@@ -457,14 +491,16 @@ TEST(ImageIOTest, CorruptHeaderIsDiagnosed) {
   rewrite(Fewer);
   Result<GBuffer> R = readGBuffer(Path);
   ASSERT_FALSE(bool(R));
-  EXPECT_TRUE(mentions(R.diagnostics(), "channel 'objectId': id ")) << R.message();
+  EXPECT_TRUE(mentions(R.diagnostics(), "channel 'objectId': id "))
+      << R.message();
 
   OIIO::ImageSpec NoMatrix = Spec;
   NoMatrix.erase_attribute("shaderjit:object2:modelInverse");
   rewrite(NoMatrix);
   R = readGBuffer(Path);
   ASSERT_FALSE(bool(R));
-  EXPECT_TRUE(mentions(R.diagnostics(), "attribute shaderjit:object2:modelInverse: missing"))
+  EXPECT_TRUE(mentions(R.diagnostics(),
+                       "attribute shaderjit:object2:modelInverse: missing"))
       << R.message();
 
   OIIO::ImageSpec Newer = Spec;
@@ -472,7 +508,8 @@ TEST(ImageIOTest, CorruptHeaderIsDiagnosed) {
   rewrite(Newer);
   R = readGBuffer(Path);
   ASSERT_FALSE(bool(R));
-  EXPECT_TRUE(mentions(R.diagnostics(), "unsupported G-buffer version 99")) << R.message();
+  EXPECT_TRUE(mentions(R.diagnostics(), "unsupported G-buffer version 99"))
+      << R.message();
 }
 
 TEST(ImageIOTest, GBufferErrors) {
@@ -492,7 +529,8 @@ TEST(ImageIOTest, GBufferErrors) {
   G.ObjectId[3] = 1;
   S = writeGBuffer(T.file("bad.exr"), G);
   ASSERT_FALSE(bool(S));
-  EXPECT_TRUE(mentions(S.diagnostics(), "exceeds the object count 0")) << S.message();
+  EXPECT_TRUE(mentions(S.diagnostics(), "exceeds the object count 0"))
+      << S.message();
 
   G.Objects.resize(1);
   std::string Dir = T.file("nope/g.exr");

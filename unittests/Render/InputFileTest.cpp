@@ -42,8 +42,8 @@ TEST(InputFileTest, OneByteOverTheLimitIsRefused) {
 TEST(InputFileTest, EndlessDevicesStopAtTheLimit) {
   if (!std::filesystem::exists("/dev/zero"))
     GTEST_SKIP() << "no /dev/zero";
-  Result<std::string> R = readInputFile("/dev/zero", "shader file",
-                                        MaxShaderSourceBytes);
+  Result<std::string> R =
+      readInputFile("/dev/zero", "shader file", MaxShaderSourceBytes);
   ASSERT_FALSE(bool(R));
   EXPECT_TRUE(mentions(R.diagnostics(), "larger than 1 MiB"));
 }

@@ -123,12 +123,15 @@ TEST(ObjTest, MalformedFilesNameFileAndLine) {
   const BadObj Cases[] = {
       {"v 0 0 0\nv 1 0\n", 2, "vertex needs 3 to 4 numbers"},
       {"v 0 0 0\nv a 0 0\n", 2, "'a' is not a finite number"},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", 4, "vertex index 9 is out of range"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", 4,
+       "vertex index 9 is out of range"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 -4\n", 5, "out of range"},
       {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4, "index 0 is invalid"},
       {"v 0 0 0\nv 1 0 0\nf 1 2\n", 3, "at least 3 vertices"},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", 4, "normal index 1 is out of range"},
-      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n", 4, "'x' is not a valid vertex index"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", 4,
+       "normal index 1 is out of range"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n", 4,
+       "'x' is not a valid vertex index"},
       {"v 0 0 0\nvn 0 0\n", 2, "normal needs 3 numbers"},
       {"v 0 0 0\nbogus 1 2\n", 2, "unknown statement 'bogus'"},
       {"v 0 0 nan\n", 1, "not a finite number"},
@@ -148,7 +151,8 @@ TEST(ObjTest, MalformedFilesNameFileAndLine) {
 
 TEST(ObjTest, EmptyAndMissingFiles) {
   TempDir T;
-  Result<TriangleMesh> Empty = loadObj(T.write("empty.obj", "# nothing\nv 1 2 3\n"));
+  Result<TriangleMesh> Empty =
+      loadObj(T.write("empty.obj", "# nothing\nv 1 2 3\n"));
   ASSERT_FALSE(bool(Empty));
   EXPECT_TRUE(mentions(Empty.diagnostics(), "no faces"));
 
@@ -165,8 +169,8 @@ TEST(ObjTest, EmptyAndMissingFiles) {
 
 TEST(ObjTest, WindowsLineEndingsAndPlusSigns) {
   TempDir T;
-  Result<TriangleMesh> M =
-      loadObj(T.write("crlf.obj", "v +0 0 0\r\nv 1 0 0\r\nv 0 1e0 0\r\nf 1 2 3\r\n"));
+  Result<TriangleMesh> M = loadObj(
+      T.write("crlf.obj", "v +0 0 0\r\nv 1 0 0\r\nv 0 1e0 0\r\nf 1 2 3\r\n"));
   ASSERT_TRUE(bool(M)) << M.message();
   EXPECT_EQ(M->Triangles.size(), 3u);
   EXPECT_EQ(M->Positions[7], 1.0f);

@@ -84,7 +84,8 @@ struct TestCamera {
     Eye[0] = Cam.Eye.X;
     Eye[1] = Cam.Eye.Y;
     Eye[2] = Cam.Eye.Z;
-    long double T = std::tan((long double)Cam.FovY * 3.14159265358979323846264L / 360);
+    long double T =
+        std::tan((long double)Cam.FovY * 3.14159265358979323846264L / 360);
     long double Aspect = (long double)W / H;
     A = 2 * T * Aspect / W;
     B = -T * Aspect;

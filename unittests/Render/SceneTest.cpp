@@ -22,15 +22,16 @@ namespace {
 
 const char *TriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
-std::string sceneWith(const std::string &Objects,
-                      const std::string &Camera =
-                          R"({"eye": [0, 0, 5], "look_at": [0, 0, 0]})") {
+std::string sceneWith(
+    const std::string &Objects,
+    const std::string &Camera = R"({"eye": [0, 0, 5], "look_at": [0, 0, 0]})") {
   return R"({"camera": )" + Camera + R"(, "objects": [)" + Objects + "]}";
 }
 
 /// Parses Text as a scene file in T and expects failure; returns the
 /// diagnostics after checking that every one names a file.
-std::vector<Diagnostic> expectErrors(const TempDir &T, const std::string &Text) {
+std::vector<Diagnostic> expectErrors(const TempDir &T,
+                                     const std::string &Text) {
   std::string Path = T.write("scene.json", Text);
   Result<Scene> S = loadScene(Path);
   EXPECT_FALSE(bool(S)) << Text;
@@ -43,9 +44,9 @@ std::vector<Diagnostic> expectErrors(const TempDir &T, const std::string &Text) 
   return S.diagnostics();
 }
 
-#define EXPECT_MENTIONS(Diags, Needle)                                        \
-  EXPECT_TRUE(mentions(Diags, Needle))                                        \
-      << "expected '" << (Needle) << "' in:\n"                                \
+#define EXPECT_MENTIONS(Diags, Needle)                                         \
+  EXPECT_TRUE(mentions(Diags, Needle))                                         \
+      << "expected '" << (Needle) << "' in:\n"                                 \
       << formatDiagnostics(Diags)
 
 TEST(SceneTest, ReadsAFullScene) {
@@ -135,7 +136,8 @@ TEST(SceneTest, CameraDefaults) {
 
 TEST(SceneTest, JsonSyntaxErrorHasLineAndColumn) {
   TempDir T;
-  std::string Path = T.write("scene.json", "{\n  \"camera\": {\n    \"eye\": [0, 0,, 5]\n  }\n}\n");
+  std::string Path = T.write(
+      "scene.json", "{\n  \"camera\": {\n    \"eye\": [0, 0,, 5]\n  }\n}\n");
   Result<Scene> S = loadScene(Path);
   ASSERT_FALSE(bool(S));
   const Diagnostic &D = S.diagnostics().at(0);
@@ -148,7 +150,8 @@ TEST(SceneTest, JsonSyntaxErrorHasLineAndColumn) {
 
 TEST(SceneTest, JsonSyntaxErrorPointsAtTheTokenStart) {
   TempDir T;
-  auto D = expectErrors(T, "{\"camera\": {\"eye\": [0, 0, 5]\n  \"look_at\": [0, 0, 0]}}");
+  auto D = expectErrors(
+      T, "{\"camera\": {\"eye\": [0, 0, 5]\n  \"look_at\": [0, 0, 0]}}");
   EXPECT_EQ(D[0].Line, 2u);
   EXPECT_EQ(D[0].Column, 3u) << D[0].str();
   D = expectErrors(T, "{\"camera\": {\"eye\": [0, 0, 5], \"fov_y\": 4O}}");
@@ -167,7 +170,8 @@ TEST(SceneTest, MissingRequiredFields) {
   TempDir T;
   auto D = expectErrors(T, R"({"objects": []})");
   EXPECT_MENTIONS(D, "camera: missing required field");
-  D = expectErrors(T, R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}})");
+  D = expectErrors(T,
+                   R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}})");
   EXPECT_MENTIONS(D, "objects: missing required field");
   D = expectErrors(T, sceneWith(R"({"shader": "phong"})"));
   EXPECT_MENTIONS(D, "objects[0].shape: missing required field");
@@ -179,58 +183,110 @@ TEST(SceneTest, MissingRequiredFields) {
   EXPECT_MENTIONS(D, "objects[0].file: missing required field");
   D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong",
       "transform": {"rotate": {"axis": [0, 1, 0]}}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.rotate.degrees: missing required field");
+  EXPECT_MENTIONS(
+      D, "objects[0].transform.rotate.degrees: missing required field");
 }
 
 TEST(SceneTest, MistypedFields) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "width": "wide"})"));
+  auto D = expectErrors(
+      T,
+      sceneWith(
+          "", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "width": "wide"})"));
   EXPECT_MENTIONS(D, "camera.width: expected a positive integer");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "height": 2.5})"));
+  D = expectErrors(
+      T, sceneWith(
+             "", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "height": 2.5})"));
   EXPECT_MENTIONS(D, "camera.height: expected a positive integer, got 2.5");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "width": -3})"));
+  D = expectErrors(
+      T, sceneWith("",
+                   R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "width": -3})"));
   EXPECT_MENTIONS(D, "camera.width: expected a positive integer");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 5], "look_at": [0, 0, 0]})"));
+  D = expectErrors(T,
+                   sceneWith("", R"({"eye": [0, 5], "look_at": [0, 0, 0]})"));
   EXPECT_MENTIONS(D, "camera.eye: expected an array of 3 numbers");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": "40"})"));
+  D = expectErrors(
+      T, sceneWith(
+             "", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": "40"})"));
   EXPECT_MENTIONS(D, "camera.fov_y: expected a number, got a string");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "transform": {"scale": "big"}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.scale: expected a number or an array of 3 numbers");
+  D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong", "transform": {"scale": "big"}})"));
+  EXPECT_MENTIONS(
+      D,
+      "objects[0].transform.scale: expected a number or an array of 3 numbers");
   D = expectErrors(T, sceneWith(R"({"shape": 3, "shader": "phong"})"));
   EXPECT_MENTIONS(D, "objects[0].shape: expected a string, got a number");
   D = expectErrors(T, sceneWith(R"({"shape": "cone", "shader": "phong"})"));
   EXPECT_MENTIONS(D, "objects[0].shape: unknown shape 'cone'");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "params": {"red": "high"}})"));
+  D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong", "params": {"red": "high"}})"));
   EXPECT_MENTIONS(D, "objects[0].params.red: expected a number, got a string");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "params": [1, 2]})"));
+  D = expectErrors(
+      T,
+      sceneWith(R"({"shape": "sphere", "shader": "phong", "params": [1, 2]})"));
   EXPECT_MENTIONS(D, "objects[0].params: expected an object");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "params": {"not a name": 1}})"));
-  EXPECT_MENTIONS(D, "objects[0].params.not a name: not a valid parameter name");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "name": 7})"));
+  D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong", "params": {"not a name": 1}})"));
+  EXPECT_MENTIONS(D,
+                  "objects[0].params.not a name: not a valid parameter name");
+  D = expectErrors(
+      T, sceneWith(R"({"shape": "sphere", "shader": "phong", "name": 7})"));
   EXPECT_MENTIONS(D, "objects[0].name: expected a non-empty string");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong"}, {"shape": "sphere", "shader": "phong", "transform": {"translate": [1, 2]}})"));
-  EXPECT_MENTIONS(D, "objects[1].transform.translate: expected an array of 3 numbers");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "transform": {"matrix": [1, 2, 3]}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.matrix: expected an array of 16 finite numbers");
-  D = expectErrors(T, R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}, "objects": {}})");
+  D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong"}, {"shape": "sphere", "shader": "phong", "transform": {"translate": [1, 2]}})"));
+  EXPECT_MENTIONS(
+      D, "objects[1].transform.translate: expected an array of 3 numbers");
+  D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong", "transform": {"matrix": [1, 2, 3]}})"));
+  EXPECT_MENTIONS(
+      D, "objects[0].transform.matrix: expected an array of 16 finite numbers");
+  D = expectErrors(
+      T,
+      R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}, "objects": {}})");
   EXPECT_MENTIONS(D, "objects: expected an array of objects, got an object");
   D = expectErrors(T, "[1, 2]");
-  EXPECT_MENTIONS(D, "expected an object with camera and objects, got an array");
+  EXPECT_MENTIONS(D,
+                  "expected an object with camera and objects, got an array");
 }
 
 TEST(SceneTest, UnknownFieldsAreErrors) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "colour": [1, 0, 0]})"));
+  auto D = expectErrors(
+      T, sceneWith(
+             R"({"shape": "sphere", "shader": "phong", "colour": [1, 0, 0]})"));
   EXPECT_MENTIONS(D, "objects[0].colour: unknown field");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "transfrom": {}})"));
-  EXPECT_MENTIONS(D, "objects[0].transfrom: unknown field; did you mean 'transform'?");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40})"));
+  D = expectErrors(
+      T,
+      sceneWith(R"({"shape": "sphere", "shader": "phong", "transfrom": {}})"));
+  EXPECT_MENTIONS(
+      D, "objects[0].transfrom: unknown field; did you mean 'transform'?");
+  D = expectErrors(
+      T,
+      sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40})"));
   EXPECT_MENTIONS(D, "camera.fov: unknown field");
-  D = expectErrors(T, R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}, "objects": [], "lights": []})");
+  D = expectErrors(
+      T,
+      R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}, "objects": [], "lights": []})");
   EXPECT_MENTIONS(D, "lights: unknown field");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "transform": {"rotate": {"axis": [0, 1, 0], "degree": 5}}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.rotate.degree: unknown field; did you mean 'degrees'?");
-  D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "file": "x.obj"})"));
+  D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong", "transform": {"rotate": {"axis": [0, 1, 0], "degree": 5}}})"));
+  EXPECT_MENTIONS(D, "objects[0].transform.rotate.degree: unknown field; did "
+                     "you mean 'degrees'?");
+  D = expectErrors(
+      T,
+      sceneWith(R"({"shape": "sphere", "shader": "phong", "file": "x.obj"})"));
   EXPECT_MENTIONS(D, "objects[0].file: only mesh objects take a file");
 }
 
@@ -243,16 +299,19 @@ TEST(SceneTest, DuplicateKeysAreErrors) {
 
 TEST(SceneTest, DuplicateObjectNames) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith(R"({"name": "a", "shape": "sphere", "shader": "phong"},
+  auto D = expectErrors(
+      T, sceneWith(R"({"name": "a", "shape": "sphere", "shader": "phong"},
       {"name": "a", "shape": "box", "shader": "phong"})"));
   EXPECT_MENTIONS(D, "objects[1].name: duplicate object name 'a'");
 }
 
 TEST(SceneTest, AbsurdSizesAreRejectedWithTheMemory) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0],
+  auto D =
+      expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0],
       "width": 1000000, "height": 1000000})"));
-  EXPECT_MENTIONS(D, "camera: 1000000x1000000 pixels would need 20 TB of G-buffer; the limit is");
+  EXPECT_MENTIONS(D, "camera: 1000000x1000000 pixels would need 20 TB of "
+                     "G-buffer; the limit is");
   D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0],
       "width": 1e12, "height": 1})"));
   EXPECT_MENTIONS(D, "pixels would need");
@@ -260,22 +319,37 @@ TEST(SceneTest, AbsurdSizesAreRejectedWithTheMemory) {
 
 TEST(SceneTest, DegenerateCameras) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith("", R"({"eye": [1, 2, 3], "look_at": [1, 2, 3]})"));
+  auto D = expectErrors(
+      T, sceneWith("", R"({"eye": [1, 2, 3], "look_at": [1, 2, 3]})"));
   EXPECT_MENTIONS(D, "camera: eye and look_at coincide");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 5, 0], "look_at": [0, 0, 0]})"));
+  D = expectErrors(
+      T, sceneWith("", R"({"eye": [0, 5, 0], "look_at": [0, 0, 0]})"));
   EXPECT_MENTIONS(D, "camera: up is parallel to the view direction");
-  D = expectErrors(T, sceneWith("", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 0, 0]})"));
+  D = expectErrors(
+      T,
+      sceneWith(
+          "", R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 0, 0]})"));
   EXPECT_MENTIONS(D, "camera: up must not be zero");
   for (const char *Fov : {"0", "180", "-10", "400"}) {
-    D = expectErrors(T, sceneWith("", std::string(R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": )") + Fov + "}"));
-    EXPECT_MENTIONS(D, "camera.fov_y: the vertical field of view must be in (0, 180)");
+    D = expectErrors(
+        T,
+        sceneWith("",
+                  std::string(
+                      R"({"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y": )") +
+                      Fov + "}"));
+    EXPECT_MENTIONS(
+        D, "camera.fov_y: the vertical field of view must be in (0, 180)");
   }
 }
 
 TEST(SceneTest, SingularAndProjectiveTransforms) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong", "transform": {"scale": [1, 0, 1]}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.scale: scale factors must be nonzero");
+  auto D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere", "shader": "phong", "transform": {"scale": [1, 0, 1]}})"));
+  EXPECT_MENTIONS(D,
+                  "objects[0].transform.scale: scale factors must be nonzero");
   D = expectErrors(T, sceneWith(R"({"shape": "box", "shader": "phong",
       "transform": {"matrix": [1, 0, 0, 0,  2, 0, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]}})"));
   EXPECT_MENTIONS(D, "objects[0].transform: the transform is singular");
@@ -284,25 +358,32 @@ TEST(SceneTest, SingularAndProjectiveTransforms) {
   EXPECT_MENTIONS(D, "objects[0].shade_transform: the transform is singular");
   D = expectErrors(T, sceneWith(R"({"shape": "box", "shader": "phong",
       "transform": {"matrix": [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 1, 1]}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.matrix: the last row must be [0, 0, 0, 1]");
+  EXPECT_MENTIONS(
+      D, "objects[0].transform.matrix: the last row must be [0, 0, 0, 1]");
   D = expectErrors(T, sceneWith(R"({"shape": "box", "shader": "phong",
       "transform": {"rotate": {"axis": [0, 0, 0], "degrees": 10}}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.rotate.axis: the rotation axis must not be zero");
+  EXPECT_MENTIONS(
+      D,
+      "objects[0].transform.rotate.axis: the rotation axis must not be zero");
   D = expectErrors(T, sceneWith(R"({"shape": "box", "shader": "phong",
       "transform": {"matrix": [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1], "scale": 2}})"));
-  EXPECT_MENTIONS(D, "objects[0].transform.matrix: a matrix cannot be combined");
+  EXPECT_MENTIONS(D,
+                  "objects[0].transform.matrix: a matrix cannot be combined");
 }
 
 TEST(SceneTest, UnreadableMesh) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith(R"({"shape": "mesh", "file": "nowhere.obj", "shader": "phong"})"));
+  auto D = expectErrors(
+      T, sceneWith(
+             R"({"shape": "mesh", "file": "nowhere.obj", "shader": "phong"})"));
   EXPECT_MENTIONS(D, "objects[0].file: cannot read mesh '");
   EXPECT_MENTIONS(D, "nowhere.obj");
 }
 
 TEST(SceneTest, MalformedMeshCarriesObjFileAndLine) {
   TempDir T;
-  std::string Obj = T.write("broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+  std::string Obj =
+      T.write("broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
   auto D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "phong"},
       {"shape": "mesh", "file": "broken.obj", "shader": "phong"})"));
   bool Found = false;
@@ -316,13 +397,17 @@ TEST(SceneTest, MalformedMeshCarriesObjFileAndLine) {
 
 TEST(SceneTest, UnreadableShaderFile) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith(R"({"shape": "sphere", "shader": "shaders/missing.c"})"));
+  auto D = expectErrors(
+      T, sceneWith(R"({"shape": "sphere", "shader": "shaders/missing.c"})"));
   EXPECT_MENTIONS(D, "objects[0].shader: cannot read shader '");
 }
 
 TEST(SceneTest, CollectsSeveralErrors) {
   TempDir T;
-  auto D = expectErrors(T, sceneWith(R"({"shape": "sphere"}, {"shader": "phong"}, {"shape": "box", "shader": "phong", "oops": 1})"));
+  auto D = expectErrors(
+      T,
+      sceneWith(
+          R"({"shape": "sphere"}, {"shader": "phong"}, {"shape": "box", "shader": "phong", "oops": 1})"));
   EXPECT_MENTIONS(D, "objects[0].shader");
   EXPECT_MENTIONS(D, "objects[1].shape");
   EXPECT_MENTIONS(D, "objects[2].oops");
@@ -363,11 +448,13 @@ TEST(SceneTest, DefaultSceneIsPlateOne) {
       EXPECT_FALSE(O.Mesh.Normals.empty());
       EXPECT_EQ(O.Mesh.Normals.size(), O.Mesh.Positions.size());
     }
-    Colours.insert({O.Params.at("red"), O.Params.at("green"), O.Params.at("blue")});
+    Colours.insert(
+        {O.Params.at("red"), O.Params.at("green"), O.Params.at("blue")});
   }
   EXPECT_EQ(Names.size(), 4u);
   EXPECT_TRUE(HasMesh);
-  EXPECT_EQ(Colours.size(), 4u) << "the four Phong objects have distinct colours";
+  EXPECT_EQ(Colours.size(), 4u)
+      << "the four Phong objects have distinct colours";
 }
 
 } // namespace

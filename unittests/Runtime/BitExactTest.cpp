@@ -74,8 +74,8 @@ void checkSet(const Shader &S, const std::vector<std::string> &Set,
       for (std::vector<double> &V : Moves)
         V[K] = randomValue(S.params()[K], Rng);
     }
-    auto Check = checkSpecialization(**Spec, **Orig, Span, F.G.Objects[Obj],
-                                     V0, Moves);
+    auto Check =
+        checkSpecialization(**Spec, **Orig, Span, F.G.Objects[Obj], V0, Moves);
     ASSERT_TRUE(Check) << Check.message();
     EXPECT_EQ(Check->Loader.Differing, 0u)
         << S.name() << " on {" << Name << "} object " << Obj << ": loader";

@@ -78,7 +78,8 @@ TEST(EngineTest, DiskCacheServesAnotherEngine) {
 
 /// Damages the one entry in Dir with F, then checks that a new engine
 /// ignores it, rebuilds, and leaves a valid entry behind.
-template <typename Damage> void checkDamaged(const std::string &Name, Damage F) {
+template <typename Damage>
+void checkDamaged(const std::string &Name, Damage F) {
   std::string Dir = freshDir(Name);
   auto S = phong();
   std::vector<double> Want;
@@ -88,8 +89,8 @@ template <typename Damage> void checkDamaged(const std::string &Name, Damage F) 
     ASSERT_TRUE(Sp);
     Want = runSpecular(**Sp, 7);
   }
-  std::string Path = Engine(inDir(Dir)).cachePath(
-      Engine::cacheKey(*S, {"specular"}, {}));
+  std::string Path =
+      Engine(inDir(Dir)).cachePath(Engine::cacheKey(*S, {"specular"}, {}));
   ASSERT_TRUE(std::filesystem::exists(Path));
   F(Path);
   {
@@ -130,8 +131,9 @@ TEST(EngineTest, EntryForAnotherKeyIsIgnored) {
     Engine Other(inDir(freshDir("other")));
     std::string OtherKey = Engine::cacheKey(*S, {"ks"}, {});
     ASSERT_TRUE(Other.specialize(*S, {"ks"}));
-    std::filesystem::copy_file(Other.cachePath(OtherKey), Path,
-                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(
+        Other.cachePath(OtherKey), Path,
+        std::filesystem::copy_options::overwrite_existing);
   });
 }
 

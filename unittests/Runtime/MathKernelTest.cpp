@@ -30,9 +30,8 @@ namespace {
 
 /// Per-pixel arguments: x = depth * nx, y = ny * nz, computed in double from
 /// float inputs, in the shader and here alike.
-const char *ArgsSource =
-    "  double x = depth * surface_normal.x;\n"
-    "  double y = surface_normal.y * surface_normal.z;\n";
+const char *ArgsSource = "  double x = depth * surface_normal.x;\n"
+                         "  double y = surface_normal.y * surface_normal.z;\n";
 
 double argX(const PixelSpan &S, size_t K) {
   return double(S.Depth[K]) * double(S.NormalX[K]);
@@ -115,11 +114,11 @@ double nAtan(double X, double) { return ulp_sj_atan(X); }
 double nAtan2(double X, double Y) { return ulp_sj_atan2(X, Y); }
 
 const Case Cases[] = {
-    {"exp", "exp(x)", nExp},       {"log", "log(x)", nLog},
-    {"pow", "pow(x, y)", nPow},    {"sin", "sin(x)", nSin},
-    {"cos", "cos(x)", nCos},       {"tan", "tan(x)", nTan},
-    {"asin", "asin(x)", nAsin},    {"acos", "acos(x)", nAcos},
-    {"atan", "atan(x)", nAtan},    {"atan2", "atan2(x, y)", nAtan2},
+    {"exp", "exp(x)", nExp},    {"log", "log(x)", nLog},
+    {"pow", "pow(x, y)", nPow}, {"sin", "sin(x)", nSin},
+    {"cos", "cos(x)", nCos},    {"tan", "tan(x)", nTan},
+    {"asin", "asin(x)", nAsin}, {"acos", "acos(x)", nAcos},
+    {"atan", "atan(x)", nAtan}, {"atan2", "atan2(x, y)", nAtan2},
 };
 
 /// A shader whose red is Call on the arguments x, y and the parameter s.
@@ -182,8 +181,8 @@ TEST(MathKernelSplitTest, PowSpecializedOnItsExponentMatchesOriginal) {
                    std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::quiet_NaN()})
     Exponents.push_back({E});
-  auto Check = checkSpecialization(**Sp, **K, Span, ObjectGeometry(), {20.0},
-                                   Exponents);
+  auto Check =
+      checkSpecialization(**Sp, **K, Span, ObjectGeometry(), {20.0}, Exponents);
   ASSERT_TRUE(Check) << Check.message();
   EXPECT_TRUE(Check->Loader.exact());
   for (size_t N = 0; N < Exponents.size(); ++N)

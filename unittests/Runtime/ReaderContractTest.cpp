@@ -42,8 +42,8 @@ TEST(ReaderContractTest, ColourParametersWriteOneChannel) {
 }
 
 TEST(ReaderContractTest, TextureColourParameterCachesAtMost32Bytes) {
-  auto T = Shader::compileSource(*Shader::shippedSource("texture"),
-                                 "texture.c");
+  auto T =
+      Shader::compileSource(*Shader::shippedSource("texture"), "texture.c");
   ASSERT_TRUE(T) << T.message();
   auto Sp = specialize(**T, {"red0"});
   ASSERT_TRUE(Sp) << Sp.message();

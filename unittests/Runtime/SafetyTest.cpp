@@ -43,7 +43,8 @@ std::array<double, 3> shadeOne(const Shader &S, double A, double B, double X) {
 }
 
 TEST(SafetyTest, IntegerDivisionByZeroIsZero) {
-  auto S = shaderWith("  SetPixelColor(j, i, vec(a / b, a % b, 7 / (b - b)), dib);");
+  auto S =
+      shaderWith("  SetPixelColor(j, i, vec(a / b, a % b, 7 / (b - b)), dib);");
   auto C = shadeOne(*S, 7, 0, 0);
   EXPECT_EQ(C[0], 0);
   EXPECT_EQ(C[1], 0);
@@ -65,7 +66,8 @@ TEST(SafetyTest, IntMinOverMinusOneWraps) {
 }
 
 TEST(SafetyTest, ConversionsSaturateAndShiftsWrap) {
-  auto S = shaderWith("  SetPixelColor(j, i, vec((int)x, (int)(x - x), 1 << b), dib);");
+  auto S = shaderWith(
+      "  SetPixelColor(j, i, vec((int)x, (int)(x - x), 1 << b), dib);");
   auto C = shadeOne(*S, 0, 33, 1e300);
   EXPECT_EQ(C[0], double(INT_MAX));
   EXPECT_EQ(C[1], 0) << "NaN converts to 0"; // inf - inf
@@ -73,11 +75,10 @@ TEST(SafetyTest, ConversionsSaturateAndShiftsWrap) {
 }
 
 TEST(SafetyTest, EndlessLoopIsStoppedAndReported) {
-  auto S = shaderWith(
-      "  double t = 0;\n"
-      "  while (x > 0)\n"
-      "    t = t + noise(vec(t, i, j));\n"
-      "  SetPixelColor(j, i, vec(t, a, b), dib);");
+  auto S = shaderWith("  double t = 0;\n"
+                      "  while (x > 0)\n"
+                      "    t = t + noise(vec(t, i, j));\n"
+                      "  SetPixelColor(j, i, vec(t, a, b), dib);");
   const SmallScene &Sc = smallScene();
   PixelSpan Span = gatherPixels(Sc.G, 1);
   auto U = makeUniforms(Sc.G.Objects[0], {1, 2, 1.0});
@@ -102,10 +103,12 @@ TEST(SafetyTest, EndlessLoopIsStoppedAndReported) {
   EXPECT_FALSE((*Sx)->runLoader(Span, U, Cache, Out));
   EXPECT_FALSE((*Sx)->runReader(Span, U, Cache, Out))
       << "a failed loader leaves no cache to read";
-  EXPECT_TRUE((*Sx)->runLoader(
-      Span, makeUniforms(Sc.G.Objects[0], {1, 2, 0.0}), Cache, Out));
+  EXPECT_TRUE((*Sx)->runLoader(Span, makeUniforms(Sc.G.Objects[0], {1, 2, 0.0}),
+                               Cache, Out));
   EXPECT_FALSE((*Sx)->runReader(Span, U, Cache, Out));
-  double Secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count();
+  double Secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - T0)
+          .count();
   EXPECT_LT(Secs, 60) << "stopping must not take minutes";
 }
 

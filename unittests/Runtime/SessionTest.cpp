@@ -127,7 +127,8 @@ TEST(SessionTest, SeveralObjectsKeepTheirImages) {
   EXPECT_TRUE(matchesOriginal(S, Phongs[1]));
   EXPECT_EQ(S.objects()[Phongs[0]].Params[0], 0.05);
   EXPECT_TRUE(S.resetValues());
-  EXPECT_EQ(S.objects()[Phongs[1]].Params, smallScene().Objects[Phongs[1]].Params);
+  EXPECT_EQ(S.objects()[Phongs[1]].Params,
+            smallScene().Objects[Phongs[1]].Params);
 }
 
 TEST(SessionTest, AnObjectWithNoPixels) {

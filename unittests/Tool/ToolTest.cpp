@@ -46,7 +46,8 @@ TEST(ToolTest, CheckRejectsEveryCorpusShaderWithItsDiagnostic) {
     RunResult R = runIn(Corpus, "check " + File);
     EXPECT_EQ(R.Status, 1) << File << "\n" << R.Output;
     EXPECT_NE(R.Output.find(Line), std::string::npos)
-        << File << ": expected " << Line << "\ngot\n" << R.Output;
+        << File << ": expected " << Line << "\ngot\n"
+        << R.Output;
     ++Count;
   }
   EXPECT_GE(Count, 20u);

@@ -8,8 +8,8 @@
 ///
 //===----------------------------------------------------------------------===//
 
-#include "PassTestUtil.h"
 #include "Transforms/CacheLayout.h"
+#include "PassTestUtil.h"
 
 #include "llvm/IR/DerivedTypes.h"
 

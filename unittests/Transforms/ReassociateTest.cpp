@@ -6,9 +6,9 @@
 ///
 //===----------------------------------------------------------------------===//
 
+#include "Transforms/Reassociate.h"
 #include "PassTestUtil.h"
 #include "Transforms/CacheLayout.h"
-#include "Transforms/Reassociate.h"
 
 #include "llvm/IR/Instructions.h"
 

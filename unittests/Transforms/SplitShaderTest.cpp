@@ -10,9 +10,9 @@
 ///
 //===----------------------------------------------------------------------===//
 
-#include "PassTestUtil.h"
-#include "JIT/JIT.h"
 #include "Transforms/SplitShader.h"
+#include "JIT/JIT.h"
+#include "PassTestUtil.h"
 
 #include <cstring>
 
@@ -71,9 +71,9 @@ protected:
     F = Loader = Reader = nullptr;
     Expected<JITEngine &> E = JITEngine::get();
     ASSERT_TRUE(bool(E)) << toString(E.takeError());
-    auto Code = E->compile(std::move(M), std::move(Ctx),
-                           {"test", "test.loader", "test.reader"},
-                           MathMode::Exact);
+    auto Code =
+        E->compile(std::move(M), std::move(Ctx),
+                   {"test", "test.loader", "test.reader"}, MathMode::Exact);
     ASSERT_TRUE(bool(Code)) << toString(Code.takeError());
     auto Original = reinterpret_cast<ShadeFn>((*Code)->symbols()[0]);
     auto Load = reinterpret_cast<SplitFn>((*Code)->symbols()[1]);
@@ -90,10 +90,9 @@ protected:
       for (size_t K = 0; K < Xs.size(); ++K) {
         double Want = Original(P0, Xs[K], U);
         double Got = Load(P0, Xs[K], U, Table.data(), int64_t(K));
-        if (std::memcmp(&Want, &Got, sizeof(double)) != 0 &&
-            ++Mismatches <= 5)
-          ADD_FAILURE() << "loader p=" << P0 << ", x=" << Xs[K]
-                        << ": original " << Want << ", loader " << Got;
+        if (std::memcmp(&Want, &Got, sizeof(double)) != 0 && ++Mismatches <= 5)
+          ADD_FAILURE() << "loader p=" << P0 << ", x=" << Xs[K] << ": original "
+                        << Want << ", loader " << Got;
       }
       for (double P1 : Ps)
         for (size_t K = 0; K < Xs.size(); ++K) {

@@ -1,4 +1,5 @@
-//===- CatalogTest.cpp - The viewer's shader folder rules ------------------===//
+//===- CatalogTest.cpp - The viewer's shader folder rules
+//------------------===//
 
 #include "Catalog.h"
 
@@ -33,10 +34,11 @@ void write(const fs::path &P, const std::string &Text) {
 class CatalogTest : public ::testing::Test {
 protected:
   void SetUp() override {
-    Base = fs::temp_directory_path() /
-           ("sj-catalog-" + std::to_string(::testing::UnitTest::GetInstance()
-                                               ->random_seed()) +
-            "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    Base =
+        fs::temp_directory_path() /
+        ("sj-catalog-" +
+         std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(Base);
     Dir = Base / "shaders";
     fs::create_directories(Dir / "sub");
@@ -85,9 +87,8 @@ TEST_F(CatalogTest, ListsShippedShadersThenFilesInsideTheFolder) {
     Ids.push_back(E["id"]);
   ASSERT_FALSE(Ids.empty());
   EXPECT_EQ(Ids.front().rfind("shipped:", 0), 0u);
-  for (const char *Want :
-       {"shipped:phong", "file:alias.c", "file:broken.c", "file:good.c",
-        "file:huge.c"})
+  for (const char *Want : {"shipped:phong", "file:alias.c", "file:broken.c",
+                           "file:good.c", "file:huge.c"})
     EXPECT_NE(std::find(Ids.begin(), Ids.end(), Want), Ids.end()) << Want;
   for (const std::string &Id : Ids)
     for (const char *Not : {"escape", "inner", "notes", "secret"})
@@ -114,11 +115,11 @@ TEST_F(CatalogTest, LoadsWhatItListsAndRefusesTheRest) {
   struct {
     const char *Id;
     int Code;
-  } Refused[] = {{"file:../good.c", 400},  {"file:sub/inner.c", 400},
+  } Refused[] = {{"file:../good.c", 400},   {"file:sub/inner.c", 400},
                  {"file:/etc/passwd", 400}, {"file:notes.txt", 400},
-                 {"file:.hidden.c", 400},  {"good.c", 400},
-                 {"/etc/passwd", 400},     {"file:escape.c", 403},
-                 {"file:missing.c", 404},  {"shipped:nope", 404},
+                 {"file:.hidden.c", 400},   {"good.c", 400},
+                 {"/etc/passwd", 400},      {"file:escape.c", 403},
+                 {"file:missing.c", 404},   {"shipped:nope", 404},
                  {"shipped:../phong", 404}, {"file:huge.c", 413}};
   for (const auto &R : Refused)
     EXPECT_EQ(codeOf([&] { (void)C.load(R.Id, Label); }), R.Code) << R.Id;

@@ -174,9 +174,9 @@ TEST(Frames, PreviewsAreJPEGsOfTheRectangle) {
       for (int I = 0; I < JW; ++I)
         for (int C = 0; C < 3; ++C) {
           int X = R.X + I * Scale, Y = R.Y + J * Scale;
-          Err += std::abs(int(Out[(size_t(J) * JW + I) * 3 + C]) -
-                          int(encodeSRGB(
-                              Img.RGB[(size_t(Y) * W + X) * 3 + C])));
+          Err +=
+              std::abs(int(Out[(size_t(J) * JW + I) * 3 + C]) -
+                       int(encodeSRGB(Img.RGB[(size_t(Y) * W + X) * 3 + C])));
         }
     EXPECT_LT(Err / (double(JW) * JH * 3), 3.0) << "scale " << Scale;
   }

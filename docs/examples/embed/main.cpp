@@ -13,7 +13,8 @@ int main() {
   auto Objects = prepareShading(S);
   if (!G || !Objects)
     return std::fprintf(stderr, "%s%s", G.message().c_str(),
-                        Objects.message().c_str()), 1;
+                        Objects.message().c_str()),
+           1;
   Engine E;
   Session Sn(E, *G, *Objects);
   Sn.renderAll();

@@ -117,8 +117,7 @@ ExactFrames::Written ExactFrames::append(const Image &Img,
   } else {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, Count, 32768),
                       [&](const tbb::blocked_range<size_t> &B) {
-                        encodeRGB(Img, Indices, B.begin(), B.end(),
-                                  Now.data());
+                        encodeRGB(Img, Indices, B.begin(), B.end(), Now.data());
                       });
   }
   if (!Delta) {
@@ -137,8 +136,8 @@ PreviewEncoder::PreviewEncoder() : Handle(tjInitCompress()) {
 
 PreviewEncoder::~PreviewEncoder() { tjDestroy(Handle); }
 
-size_t PreviewEncoder::append(const Image &Img, Rect R, int Quality,
-                              int Scale, std::string &Body) {
+size_t PreviewEncoder::append(const Image &Img, Rect R, int Quality, int Scale,
+                              std::string &Body) {
   const SRGBEncoder &Enc = SRGBEncoder::get();
   Scale = std::clamp(Scale, 1, PreviewMaxScale);
   int W = (R.W + Scale - 1) / Scale, H = (R.H + Scale - 1) / Scale;

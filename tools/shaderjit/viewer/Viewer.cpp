@@ -64,8 +64,7 @@ bool isLoopbackHost(const std::string &Host) {
 
 Viewer::Viewer(Scene Sc, std::vector<ObjectShading> Shading,
                std::string SceneName, const std::string &ShaderFolder,
-               int Width, int Height, size_t MaxSessions,
-               KernelConfig Kernel)
+               int Width, int Height, size_t MaxSessions, KernelConfig Kernel)
     : Sc(std::move(Sc)), Shading(std::move(Shading)),
       SceneName(std::move(SceneName)), Catalog(ShaderFolder), DefaultW(Width),
       DefaultH(Height), MaxSessions(MaxSessions) {
@@ -107,7 +106,8 @@ std::shared_ptr<ViewerSession> Viewer::create(int W, int H) {
     std::lock_guard<std::mutex> L(CreateMutex);
     auto G = renderGBuffer(Sc, W, H);
     if (!G)
-      raise(400, "cannot render the G-buffer", diagnosticLines(G.diagnostics()));
+      raise(400, "cannot render the G-buffer",
+            diagnosticLines(G.diagnostics()));
     rebuild(*V, G.take(), Shading, {}, SceneLabels, -1, {});
   }
   std::shared_ptr<ViewerSession> Evicted;
@@ -117,10 +117,10 @@ std::shared_ptr<ViewerSession> Viewer::create(int W, int H) {
            (unsigned long long)Random());
   V->Id = Buf;
   if (Sessions.size() >= MaxSessions) {
-    auto Oldest = std::min_element(
-        Sessions.begin(), Sessions.end(), [](const auto &A, const auto &B) {
-          return A.second.first < B.second.first;
-        });
+    auto Oldest = std::min_element(Sessions.begin(), Sessions.end(),
+                                   [](const auto &A, const auto &B) {
+                                     return A.second.first < B.second.first;
+                                   });
     Evicted = std::move(Oldest->second.second);
     Sessions.erase(Oldest);
   }
@@ -257,24 +257,23 @@ json Viewer::state(const ViewerSession &V) const {
   json Objects = json::array();
   for (size_t K = 0; K < V.S->objects().size(); ++K)
     Objects.push_back(describeObject(V, K));
-  return {{"session", V.Id},
-          {"scene", SceneName},
-          {"width", G.Width},
-          {"height", G.Height},
-          {"objects", Objects},
-          {"selected", V.Selected < 0 ? json(nullptr) : json(V.Selected)},
-          {"params", V.Selected < 0 ? json::array()
-                                    : json(V.S->selectedParams())},
-          {"compiling", V.Selected >= 0 && compiling(V)},
-          {"originalMs", V.OriginalMs},
-          {"shaders", Catalog.list()},
-          {"shaderFolder", Catalog.folder().empty() ? json(nullptr)
-                                                    : json(Catalog.folder()
-                                                               .filename()
-                                                               .string())},
-          {"maxSessions", MaxSessions},
-          {"previewQuality", {PreviewMinQuality, PreviewMaxQuality}},
-          {"previewMaxScale", PreviewMaxScale}};
+  return {
+      {"session", V.Id},
+      {"scene", SceneName},
+      {"width", G.Width},
+      {"height", G.Height},
+      {"objects", Objects},
+      {"selected", V.Selected < 0 ? json(nullptr) : json(V.Selected)},
+      {"params", V.Selected < 0 ? json::array() : json(V.S->selectedParams())},
+      {"compiling", V.Selected >= 0 && compiling(V)},
+      {"originalMs", V.OriginalMs},
+      {"shaders", Catalog.list()},
+      {"shaderFolder", Catalog.folder().empty()
+                           ? json(nullptr)
+                           : json(Catalog.folder().filename().string())},
+      {"maxSessions", MaxSessions},
+      {"previewQuality", {PreviewMinQuality, PreviewMaxQuality}},
+      {"previewMaxScale", PreviewMaxScale}};
 }
 
 json Viewer::frameHeader(const ViewerSession &V) const {
@@ -320,8 +319,8 @@ json Viewer::frameHeader(const ViewerSession &V) const {
 ///    what the next delta builds on;
 ///  - None: nothing (a frame that only reports the state).
 void Viewer::sendFrame(ViewerSession &V, json Header, Pixels What,
-                       uint64_t Have, PreviewLook Look,
-                       Clock::time_point Start, httplib::Response &Res) {
+                       uint64_t Have, PreviewLook Look, Clock::time_point Start,
+                       httplib::Response &Res) {
   const GBuffer &G = V.S->gbuffer();
   if (What == Pixels::Preview && V.SelRect.W == 0)
     What = Pixels::Object; // nothing visible to preview
@@ -435,8 +434,8 @@ void Viewer::handleIds(const json &B, httplib::Response &Res) {
     if (Bytes == 2)
       Out[K * 2 + 1] = char(Id >> 8);
   }
-  finishFrame(Body, {{"width", G.Width}, {"height", G.Height},
-                     {"bytes", Bytes}});
+  finishFrame(Body,
+              {{"width", G.Width}, {"height", G.Height}, {"bytes", Bytes}});
   sendBinary(Res, std::move(Body));
 }
 
@@ -610,8 +609,9 @@ void Viewer::handleShader(const json &B, httplib::Response &Res) {
   std::string Label;
   auto Sh = Catalog.load(Id, Label);
   if (!Sh)
-    raise(422, Label.empty() ? "the shader does not compile"
-                             : Label + " does not compile",
+    raise(422,
+          Label.empty() ? "the shader does not compile"
+                        : Label + " does not compile",
           diagnosticLines(Sh.diagnostics()));
   std::vector<ObjectShading> Init = V->Initial;
   std::vector<std::vector<double>> Current;
@@ -651,8 +651,9 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
   Svr.set_pre_routing_handler([LoopbackOnly](const httplib::Request &Q,
                                              httplib::Response &Res) {
     if (LoopbackOnly && !isLoopbackHost(Q.get_header_value("Host"))) {
-      sendJson(Res, {{"error", "the Host header must name the loopback "
-                               "(127.0.0.1 or localhost)"}},
+      sendJson(Res,
+               {{"error", "the Host header must name the loopback "
+                          "(127.0.0.1 or localhost)"}},
                421);
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -676,20 +677,21 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
   // a malformed request line) gets a JSON body too.
   Svr.set_error_handler(httplib::Server::HandlerWithResponse(
       [](const httplib::Request &, httplib::Response &Res) {
-    if (!Res.body.empty())
-      return httplib::Server::HandlerResponse::Unhandled;
-    const char *What = Res.status == 413   ? "the request body is too large"
-                       : Res.status == 414 ? "the request target is too long"
-                       : Res.status == 404 ? "not found"
-                       : Res.status == 405 ? "method not allowed"
-                                           : "bad request";
-    sendJson(Res, {{"error", What}}, Res.status);
-    return httplib::Server::HandlerResponse::Handled;
-  }));
-  Svr.set_exception_handler([](const httplib::Request &, httplib::Response &Res,
-                               std::exception_ptr) {
-    sendJson(Res, {{"error", "internal error"}}, 500);
-  });
+        if (!Res.body.empty())
+          return httplib::Server::HandlerResponse::Unhandled;
+        const char *What = Res.status == 413 ? "the request body is too large"
+                           : Res.status == 414
+                               ? "the request target is too long"
+                           : Res.status == 404 ? "not found"
+                           : Res.status == 405 ? "method not allowed"
+                                               : "bad request";
+        sendJson(Res, {{"error", What}}, Res.status);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  Svr.set_exception_handler(
+      [](const httplib::Request &, httplib::Response &Res, std::exception_ptr) {
+        sendJson(Res, {{"error", "internal error"}}, 500);
+      });
 
   // The page: the embedded files only, looked up by exact path.
   Svr.Get(".*", [](const httplib::Request &Q, httplib::Response &Res) {
@@ -700,8 +702,7 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
         Res.set_header("X-Content-Type-Options", "nosniff");
         Res.set_header("Content-Security-Policy",
                        "default-src 'self'; img-src 'self' data: blob:");
-        Res.set_content(reinterpret_cast<const char *>(F.Data), F.Size,
-                        F.Type);
+        Res.set_content(reinterpret_cast<const char *>(F.Data), F.Size, F.Type);
         return;
       }
     sendJson(Res, {{"error", "not found: " + quote(Q.path)}}, 404);
@@ -709,22 +710,22 @@ void Viewer::install(httplib::Server &Svr, bool LoopbackOnly) {
 
   using Member = void (Viewer::*)(const json &, httplib::Response &);
   auto Api = [&](const char *Path, Member Fn) {
-    Svr.Post(Path, [this, Fn](const httplib::Request &Q,
-                              httplib::Response &Res) {
-      try {
-        (this->*Fn)(parseBody(Q.body), Res);
-      } catch (const HttpError &E) {
-        json J = {{"error", E.Message}};
-        if (!E.Diagnostics.empty())
-          J["diagnostics"] = E.Diagnostics;
-        sendJson(Res, J, E.Code);
-      } catch (const json::exception &E) {
-        sendJson(Res, {{"error", std::string("bad request: ") + E.what()}},
-                 400);
-      } catch (const std::bad_alloc &) {
-        sendJson(Res, {{"error", "out of memory"}}, 503);
-      }
-    });
+    Svr.Post(
+        Path, [this, Fn](const httplib::Request &Q, httplib::Response &Res) {
+          try {
+            (this->*Fn)(parseBody(Q.body), Res);
+          } catch (const HttpError &E) {
+            json J = {{"error", E.Message}};
+            if (!E.Diagnostics.empty())
+              J["diagnostics"] = E.Diagnostics;
+            sendJson(Res, J, E.Code);
+          } catch (const json::exception &E) {
+            sendJson(Res, {{"error", std::string("bad request: ") + E.what()}},
+                     400);
+          } catch (const std::bad_alloc &) {
+            sendJson(Res, {{"error", "out of memory"}}, 503);
+          }
+        });
   };
   Api("/api/session", &Viewer::handleSession);
   Api("/api/state", &Viewer::handleState);
