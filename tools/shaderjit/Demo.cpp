@@ -62,6 +62,14 @@ bool matchesOriginal(const Session &S, const PixelSpan &Span,
   return true;
 }
 
+/// Which kernel shades the slider: the reader, the original because it
+/// measured faster, or the original because the reader is its code.
+const char *shadesName(const Specialization *Sp, FrameSource Chosen) {
+  if (Sp && (Sp->info().ReaderIsOriginal || Sp->info().Unspecialized))
+    return "=original";
+  return Chosen == FrameSource::Reader ? "reader" : "original";
+}
+
 } // namespace
 
 int runDemo(const DemoOptions &O) {
@@ -144,7 +152,7 @@ int runDemo(const DemoOptions &O) {
              OS.Name.c_str(), P.Name.c_str(), Orig, LoaderMs, Reader,
              Reader > 0 ? Orig / Reader : 0.0,
              S.specialization() ? S.specialization()->info().BytesPerPixel : 0,
-             Chosen == FrameSource::Reader ? "reader" : "original",
+             shadesName(S.specialization().get(), Chosen),
              Slider > 0 ? Orig / Slider : 0.0, Verified ? "yes" : "NO");
     }
   }
