@@ -249,7 +249,6 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       Info.ReaderInputBytes = 24;
     }
   }
-  const CachingInfo &CI = AM.FAM.getResult<CachingAnalysis>(*F);
   if (Split && !Info.ReaderIsOriginal) {
     for (const CachePlane &P : Split->Layout.Planes) {
       CacheSlotInfo Slot;
@@ -276,7 +275,8 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
       if (!Split->Reader->getArg(K)->use_empty())
         Info.ReaderInputBytes += 4;
     unsigned NumPlanes = Split->Layout.Planes.size();
-    Info.ReaderChannels = CI.readerChannels();
+    Info.ReaderChannels =
+        AM.FAM.getResult<CachingAnalysis>(*F).readerChannels();
     buildKernel(*M, *Split->Loader, LoaderKernelName, KernelKind::Loader,
                 NumPlanes, KOpts);
     buildKernel(*M, *Split->Reader, ReaderKernelName, KernelKind::Reader,
@@ -291,7 +291,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   }
   if (Options.KeepIR) {
     raw_string_ostream OS(Info.Classification);
-    CI.print(OS, *F);
+    AM.FAM.getResult<CachingAnalysis>(*F).print(OS, *F);
   }
   const ParamDependence &Deps = AM.FAM.getResult<DependenceAnalysis>(*F);
   std::set<std::pair<unsigned, unsigned>> Marks;

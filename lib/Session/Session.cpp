@@ -261,8 +261,8 @@ Status Session::Impl::shadeSelected() {
   F.Pixels = Span.size();
   ColourPlanes &C = Colours;
   // A reader that is the unspecialized shader needs no measuring.
-  bool Measuring = Spec && !Timing.done() && !Spec->info().Unspecialized &&
-                   !Spec->info().ReaderIsOriginal;
+  bool Measuring = Spec && !Spec->info().Unspecialized &&
+                   !Spec->info().ReaderIsOriginal && !Timing.done();
   auto T0 = std::chrono::steady_clock::now();
   if (Spec && CacheStale) {
     if (Status Run = Spec->runLoader(Span, U, Cache, C); !Run)
@@ -300,9 +300,7 @@ Status Session::Impl::shadeSelected() {
       F.Source == FrameSource::Loader || F.Source == FrameSource::Reader;
   if (Spec)
     F.BytesPerPixel = Spec->info().BytesPerPixel;
-  F.Chosen = Spec && F.Source != FrameSource::Loader && !Measuring &&
-             (Timing.done() || Spec->info().Unspecialized ||
-              Spec->info().ReaderIsOriginal);
+  F.Chosen = Spec && F.Source != FrameSource::Loader && !Measuring;
   F.ReaderSeconds = Measurement::fastest(Timing.Reader);
   F.OriginalSeconds = Measurement::fastest(Timing.Original);
   scatterColours(Span, C, G.Width, Img.RGB);

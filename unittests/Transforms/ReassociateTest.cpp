@@ -73,17 +73,33 @@ TEST_F(ReassociateTest, NothingSavedNothingChanged) {
   EXPECT_EQ(M->size(), 1u) << "the trial copy is gone";
 }
 
-TEST_F(ReassociateTest, AlreadyGroupedTreesAreLeftAlone) {
+TEST_F(ReassociateTest, AlreadyGroupedTreesKeepTheirOrder) {
+  // %r is regrouped (a slot saved), so the rewritten function is kept; %g
+  // combines its independent terms in %i already, and rebuilding it would
+  // change its rounding for nothing.
   ASSERT_TRUE(parse(R"(
-define double @test(double "shaderjit.dependent" %p, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s) {
+define double @test(double "shaderjit.dependent" %p, double "shaderjit.dependent" %q, double "shaderjit.pixel" %d, double "shaderjit.pixel" %s, double %kd, double %ks) {
 entry:
+  %kdd = fmul double %kd, %d
+  %kss = fmul double %ks, %s
+  %a = fadd double %kdd, %p
+  %r = fadd double %a, %kss
   %i = fadd double %d, %s
-  %r = fadd double %i, %p
-  ret double %r
+  %j = fadd double %q, %i
+  %g = fadd double %p, %j
+  %m = fmul double %r, %g
+  ret double %m
 }
 )"));
-  EXPECT_FALSE(reassociateForCaching(*F, fam()));
-  EXPECT_EQ(M->size(), 1u);
+  EXPECT_EQ(bytes(), 24u);
+  ASSERT_TRUE(reassociateForCaching(*F, fam()));
+  EXPECT_EQ(bytes(), 16u);
+  Instruction *G = inst("g"), *J = inst("j");
+  EXPECT_EQ(G->getOperand(0), arg("p"));
+  EXPECT_EQ(G->getOperand(1), J);
+  EXPECT_EQ(J->getOperand(0), arg("q"));
+  EXPECT_EQ(J->getOperand(1), inst("i"));
+  EXPECT_FALSE(verifyFunction(*F, &errs()));
 }
 
 } // namespace
