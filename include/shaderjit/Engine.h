@@ -116,8 +116,8 @@ struct SpecializationInfo {
   bool Unspecialized = false;
   /// True when the split reader would save too little to pay for reading
   /// its cache, so the reader is the unspecialized shader and the loader
-  /// does nothing (never slower than the original); Reason says by how
-  /// much.
+  /// only shades the frame with it (never slower than the original); Reason
+  /// says by how much.
   bool ReaderIsOriginal = false;
   std::string Reason;
   SpecializeTimings Timings;

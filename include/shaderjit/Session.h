@@ -100,7 +100,7 @@ struct FrameStats {
 
 /// The paper's driver loop (Figure 4) as an API: load a G-buffer, select an
 /// object, select a parameter set (the loader shades the next frame), set
-/// values (the reader runs; a change outside the set re-runs the loader),
+/// values (the reader updates; a change outside the set re-runs the loader),
 /// read the image. The first updates after the loader also time the
 /// unspecialized shader, and the session keeps whichever of the two is
 /// faster on this object: specializing never makes a slider slower.

@@ -10,10 +10,11 @@
 ///    cache layout (lib/Analysis, lib/Transforms).
 /// 3. If the reader is estimated to cost more than 85% of the original
 ///    (estimateCost), it would not pay for reading its cache: the reader is
-///    then the original and the loader does nothing.
+///    then the original, and the loader shades the frame with it, caching
+///    nothing.
 /// 4. Wrap both in pixel loops (buildKernel) and compile them in one JIT
 ///    module. If splitting fails, the reader is the unspecialized shader and
-///    the loader does nothing: slower, never wrong.
+///    the loader shades the frame with it: slower, never wrong.
 ///
 //===----------------------------------------------------------------------===//
 

@@ -4,7 +4,8 @@
 /// `shaderjit serve` runs the paper's driver loop (section 2.3, Figure 4)
 /// behind a small HTTP server and serves a page that drives it: click an
 /// object, grab a slider (the object's shader is specialized on the
-/// parameter and the loader runs once), drag (the reader reshades), read the
+/// parameter and the loader shades the next frame), drag (the reader, or
+/// the original where it measured faster, reshades), read the
 /// timings. The viewer component (viewer/Viewer.h) is the server; this file
 /// checks the command line, loads the scene and listens. docs/viewer.md
 /// describes the protocol and the design.
