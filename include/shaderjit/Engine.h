@@ -36,6 +36,10 @@ struct KernelConfig {
   /// the original in the last bits (`shaderjit verify` reports by how
   /// much). The original shader ignores it.
   bool Reassociate = false;
+  /// Walk strips of pixels around the shader's loops whose control is the
+  /// same for every pixel, so that the work inside them vectorizes
+  /// (docs/runtime.md). Exact either way; off only to measure the gain.
+  bool Strips = true;
 };
 
 /// Colour planes of a span, float or double per KernelConfig::DoubleOutput.

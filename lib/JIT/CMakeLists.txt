@@ -1,4 +1,5 @@
 shaderjit_component(shaderjitJIT
   JITEngine.cpp
-  KernelBuilder.cpp)
+  KernelBuilder.cpp
+  PixelStrips.cpp)
 target_link_libraries(shaderjitJIT PUBLIC shaderjitSupport PRIVATE shaderjit_llvm)

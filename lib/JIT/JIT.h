@@ -39,6 +39,9 @@ struct KernelOptions {
   /// Write doubles instead of floats (the verifier compares unrounded
   /// colours).
   bool DoubleOutput = false;
+  /// Walk strips of pixels around the shader's uniform loops so that the
+  /// work in them vectorizes (PixelStrips.h).
+  bool Strips = true;
 };
 
 /// Wraps Body, a function with the shade signature (ShadeABI.h) followed,

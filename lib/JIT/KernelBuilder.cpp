@@ -14,17 +14,22 @@
 ///    span, calls the body (always inlined) and stores the colour channels
 ///    the kernel writes (a reader only those that depend on P). The body
 ///    receives the cache planes through a local array of the plane
-///    pointers, which SROA turns back into the noalias arguments.
+///    pointers; once it is inlined, its loads of the array become the
+///    noalias arguments.
 /// 4. Every loop of the shader counts its iterations per chunk; past the
 ///    budget the kernel reports through KernelArgs::Status and returns.
 /// 5. The pixel loop asks the vectorizer to fold its tail into masked
 ///    vector iterations: with the math library inlined, a scalar remainder
 ///    loop would be a second copy of the whole shader, generated on every
 ///    cold specialization.
+/// 6. Around a shader loop whose control is the same for every pixel, the
+///    pixel loop walks strips of pixels so that the work inside the loop
+///    vectorizes too (PixelStrips.h).
 ///
 //===----------------------------------------------------------------------===//
 
 #include "JIT/JIT.h"
+#include "JIT/PixelStrips.h"
 #include "Support/ShadeABI.h"
 
 #include "llvm/Analysis/LoopInfo.h"
@@ -61,28 +66,27 @@ enum : unsigned {
   FieldStatus,
   NumFields
 };
-/// Step 4: inlines the body into the pixel loop and makes every loop of the
-/// shader count its iterations in the chunk; past IterationBudget the
-/// kernel sets *Status and returns, so an endless loop cannot hang the
-/// host. The pixel loop itself is bounded and not counted.
-void addIterationBudget(Function &Loop, CallInst &BodyCall,
-                        BasicBlock *PixelHeader, AllocaInst *Iterations,
+/// Step 4: makes every loop of the shader count its iterations in the
+/// chunk; past IterationBudget the kernel sets *Status and returns, so an
+/// endless loop cannot hang the host. The pixel loop itself is bounded and
+/// not counted, nor are the lane loops of strips; a shader loop in a strip
+/// counts one iteration per pixel of the strip.
+void addIterationBudget(Function &Loop, BasicBlock *PixelHeader,
+                        const PixelStrips &Strips, AllocaInst *Iterations,
                         Argument *Status) {
-  InlineFunctionInfo IFI;
-  if (!InlineFunction(BodyCall, IFI).isSuccess())
-    return;
   DominatorTree DT(Loop);
   LoopInfo LI(DT);
   SmallVector<BasicBlock *, 8> Headers;
   for (llvm::Loop *L : LI.getLoopsInPreorder())
-    if (L->getHeader() != PixelHeader)
+    if (L->getHeader() != PixelHeader &&
+        !Strips.LaneLoops.count(L->getHeader()))
       Headers.push_back(L->getHeader());
   LLVMContext &Ctx = Loop.getContext();
   Type *I64 = Type::getInt64Ty(Ctx);
+  Value *Step = Strips.Lanes ? Strips.Lanes : ConstantInt::get(I64, 1);
   for (BasicBlock *H : Headers) {
     IRBuilder<> B(&*H->getFirstInsertionPt());
-    Value *N =
-        B.CreateAdd(B.CreateLoad(I64, Iterations), ConstantInt::get(I64, 1));
+    Value *N = B.CreateAdd(B.CreateLoad(I64, Iterations), Step);
     B.CreateStore(N, Iterations);
     Value *Over = B.CreateICmpUGT(N, ConstantInt::get(I64, IterationBudget));
     Instruction *Then = SplitBlockAndInsertIfThen(Over, &*B.GetInsertPoint(),
@@ -91,6 +95,37 @@ void addIterationBudget(Function &Loop, CallInst &BodyCall,
     B.CreateStore(ConstantInt::get(Type::getInt32Ty(Ctx), 1), Status);
     B.CreateRetVoid();
     Then->eraseFromParent();
+  }
+}
+
+/// The body finds its cache planes in the local array of plane pointers.
+/// Once it is inlined, its loads of that array become the noalias
+/// arguments themselves (SROA would do it later), so that the strips see
+/// which plane each access touches.
+void forwardPlanePointers(AllocaInst &Planes, Function &Loop,
+                          unsigned FirstPlane, unsigned NumPlanes) {
+  auto Forward = [&](Value *Ptr, uint64_t K) {
+    if (K >= NumPlanes)
+      return;
+    for (User *U : make_early_inc_range(Ptr->users()))
+      if (auto *L = dyn_cast<LoadInst>(U);
+          L && L->getPointerOperand() == Ptr && L->getType()->isPointerTy()) {
+        L->replaceAllUsesWith(Loop.getArg(FirstPlane + K));
+        L->eraseFromParent();
+      }
+  };
+  Forward(&Planes, 0);
+  for (User *U : make_early_inc_range(Planes.users())) {
+    auto *GEP = dyn_cast<GetElementPtrInst>(U);
+    if (!GEP || !GEP->hasAllConstantIndices())
+      continue;
+    auto Idx = [&](unsigned K) {
+      return cast<ConstantInt>(GEP->getOperand(1 + K))->getZExtValue();
+    };
+    if (GEP->getNumIndices() == 1 && GEP->getSourceElementType()->isPointerTy())
+      Forward(GEP, Idx(0));
+    else if (GEP->getNumIndices() == 2 && Idx(0) == 0)
+      Forward(GEP, Idx(1));
   }
 }
 
@@ -160,7 +195,7 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
       V = B.CreateFPToSI(V, ParamTy);
     Args[shadeabi::ArgFirstParam + K] = V;
   }
-  Value *Planes = nullptr;
+  AllocaInst *Planes = nullptr;
   if (HasPlanes) {
     auto *ArrTy = ArrayType::get(Ptr, std::max(NumPlanes, 1u));
     Planes = B.CreateAlloca(ArrTy, nullptr, "planes");
@@ -218,7 +253,15 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   Latch->setMetadata(LLVMContext::MD_loop, LoopID);
   B.SetInsertPoint(Exit);
   B.CreateRetVoid();
-  addIterationBudget(*Loop, *BodyCall, Header, Iterations, StatusArg);
+  InlineFunctionInfo IFI;
+  if (InlineFunction(*BodyCall, IFI).isSuccess()) {
+    if (Planes)
+      forwardPlanePointers(*Planes, *Loop, FirstPlane, NumPlanes);
+    PixelStrips Strips;
+    if (Opts.Strips)
+      stripMinePixelLoop(*Idx, *Latch, Strips);
+    addIterationBudget(*Loop, Header, Strips, Iterations, StatusArg);
+  }
 
   // The entry point: unpack KernelArgs.
   auto *Kernel = Function::Create(

@@ -182,13 +182,15 @@ std::string Engine::cacheKey(const Shader &S,
   std::vector<std::string> Sorted = Params;
   std::sort(Sorted.begin(), Sorted.end());
   Sorted.erase(std::unique(Sorted.begin(), Sorted.end()), Sorted.end());
-  std::string Key = "shaderjit-kernels-1|" + S.irHash() + "|";
+  std::string Key = "shaderjit-kernels-2|" + S.irHash() + "|";
   for (const std::string &N : Sorted)
     Key += N + ",";
   Key += Config.Fast ? "|fast" : "|exact";
   Key += Config.DoubleOutput ? "|f64" : "|f32";
   if (Config.Reassociate && !Params.empty())
     Key += "|reassociate";
+  if (!Config.Strips)
+    Key += "|no-strips";
   Key += "|llvm-" LLVM_VERSION_STRING "|";
   if (auto E = JITEngine::get())
     Key += E->targetDescription();

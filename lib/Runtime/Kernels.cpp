@@ -154,6 +154,7 @@ compileOriginal(const Shader &S, const KernelConfig &Config) {
   KernelOptions Opts;
   Opts.Mode = Config.Fast ? MathMode::Fast : MathMode::Exact;
   Opts.DoubleOutput = Config.DoubleOutput;
+  Opts.Strips = Config.Strips;
   buildKernel(**M, *Shade, "sj.original", KernelKind::Original, 0, Opts);
   auto Code = Engine->compile(std::move(*M), std::move(Ctx), {"sj.original"},
                               Opts.Mode);

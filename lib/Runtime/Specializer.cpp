@@ -215,6 +215,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   KernelOptions KOpts;
   KOpts.Mode = Options.Kernel.Fast ? MathMode::Fast : MathMode::Exact;
   KOpts.DoubleOutput = Options.Kernel.DoubleOutput;
+  KOpts.Strips = Options.Kernel.Strips;
   std::vector<std::string> Names;
   if (Options.Kernel.Reassociate)
     reassociateForCaching(*F, AM.FAM);

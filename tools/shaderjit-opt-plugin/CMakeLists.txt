@@ -6,8 +6,10 @@
 # (CMAKE_POSITION_INDEPENDENT_CODE); their own link dependencies (libLLVM,
 # clang) are not wanted here, hence the archives by file.
 add_library(shaderjit-opt-plugin MODULE Plugin.cpp)
-add_dependencies(shaderjit-opt-plugin shaderjitTransforms shaderjitAnalysis)
+add_dependencies(shaderjit-opt-plugin shaderjitJIT shaderjitTransforms
+  shaderjitAnalysis)
 target_include_directories(shaderjit-opt-plugin PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(shaderjit-opt-plugin PRIVATE shaderjit_llvm_headers
-  $<TARGET_FILE:shaderjitTransforms> $<TARGET_FILE:shaderjitAnalysis>)
+  $<TARGET_FILE:shaderjitJIT> $<TARGET_FILE:shaderjitTransforms>
+  $<TARGET_FILE:shaderjitAnalysis>)
 set_target_properties(shaderjit-opt-plugin PROPERTIES PREFIX "")

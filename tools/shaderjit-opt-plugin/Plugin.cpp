@@ -4,10 +4,12 @@
 /// `opt -load-pass-plugin shaderjit-opt-plugin.so` makes
 /// `print<shaderjit-deps>`, `print<shaderjit-caching>` and `shaderjit-split`
 /// (with the analyses they need) known to opt's pipeline parser, as
-/// registerShaderjitPasses does for the specializer's PassBuilder.
+/// registerShaderjitPasses does for the specializer's PassBuilder, and the
+/// kernel builder's `shaderjit-pixel-strips`.
 ///
 //===----------------------------------------------------------------------===//
 
+#include "JIT/PixelStrips.h"
 #include "Transforms/Passes.h"
 
 #include "llvm/Config/llvm-config.h"
@@ -16,7 +18,16 @@
 
 extern "C" ::llvm::PassPluginLibraryInfo LLVM_ATTRIBUTE_WEAK
 llvmGetPassPluginInfo() {
-  return {
-      LLVM_PLUGIN_API_VERSION, "shaderjit", LLVM_VERSION_STRING,
-      [](llvm::PassBuilder &PB) { shaderjit::registerShaderjitPasses(PB); }};
+  return {LLVM_PLUGIN_API_VERSION, "shaderjit", LLVM_VERSION_STRING,
+          [](llvm::PassBuilder &PB) {
+            shaderjit::registerShaderjitPasses(PB);
+            PB.registerPipelineParsingCallback(
+                [](llvm::StringRef Name, llvm::FunctionPassManager &FPM,
+                   llvm::ArrayRef<llvm::PassBuilder::PipelineElement>) {
+                  if (Name != "shaderjit-pixel-strips")
+                    return false;
+                  FPM.addPass(shaderjit::PixelStripsPass());
+                  return true;
+                });
+          }};
 }

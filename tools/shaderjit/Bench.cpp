@@ -341,6 +341,38 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   return J;
 }
 
+/// The exact original with and without strips around the shader's loops
+/// (KernelConfig::Strips), timed interleaved: what the strips gain, and
+/// that they change no bit.
+Result<Json> benchStrips(Engine &E, const BenchShader &BS,
+                         const PixelSpan &Span, const ObjectGeometry &Geometry,
+                         int Runs) {
+  KernelConfig Off;
+  Off.Strips = false;
+  auto Plain = E.original(*BS.Program, Off);
+  if (!Plain)
+    return Plain.diagnostics();
+  const OriginalKernel &Strips = *BS.Original[0];
+  std::vector<double> U = makeUniforms(Geometry, BS.Values);
+  ColourPlanes A, B;
+  Strips.run(Span, U, A);
+  (*Plain)->run(Span, U, B);
+  std::vector<double> TA, TB;
+  for (int R = 0; R < Runs; ++R) {
+    Stopwatch T0;
+    Strips.run(Span, U, A);
+    TA.push_back(T0.milliseconds());
+    T0.restart();
+    (*Plain)->run(Span, U, B);
+    TB.push_back(T0.milliseconds());
+  }
+  Stats SA = summarize(TA), SB = summarize(TB);
+  return Json{{"strips_ms", toJson(SA)},
+              {"no_strips_ms", toJson(SB)},
+              {"speedup", SA.Median > 0 ? SB.Median / SA.Median : 0.0},
+              {"same_bits", comparePlanes(A, B).exact()}};
+}
+
 std::string ms(double V);
 std::string ratio(double V);
 
@@ -749,6 +781,23 @@ Json evaluateTargets(const Json &Results) {
       }
     }
   }
+  // The strips: Texture's original against the same build without them,
+  // at the largest size; every shader's bits unchanged.
+  for (const Json &Sh : Largest["shaders"]) {
+    const Json &St = Sh["strips"];
+    if (Sh["shader"] == "texture") {
+      double V = St["speedup"].get<double>();
+      T.push_back(target("Texture exact original at " + Size +
+                             ": with strips against without",
+                         ">= 2.5x faster", V, ratio(V) + "x", V >= 2.5));
+    }
+    bool Same = St["same_bits"].get<bool>();
+    T.push_back(target(Sh["title"].get<std::string>() + " original at " + Size +
+                           ": the same bits with and without strips",
+                       "same bits", Same ? 1 : 0, Same ? "same" : "differ",
+                       Same));
+  }
+
   const Json &FS = Results["fullscreen"];
   std::string FSize = std::to_string(FS["width"].get<int>()) + "x" +
                       std::to_string(FS["height"].get<int>());
@@ -872,6 +921,26 @@ std::string markdown(const Json &Results) {
                   "Phong is omitted), only these statements.\n\n");
     }
   }
+
+  O << "## Strips around the shader's loops\n\n"
+    << "The exact user shader with its pixel loop in strips around the "
+       "shader's uniform loops (the default) and without (the pixel loop as "
+       "one scalar loop around them), on the floor, timed interleaved; the "
+       "loader and the readers that keep the loop gain alike "
+       "(docs/runtime.md). Phong has no loop and is the same code either "
+       "way.\n\n"
+    << "| Size | Shader | With strips | Without | Speedup | Same bits |\n"
+       "| --- | --- | ---: | ---: | ---: | :---: |\n";
+  for (const Json &Res : Results["resolutions"])
+    for (const Json &Sh : Res["shaders"]) {
+      const Json &St = Sh["strips"];
+      O << "| " << Res["width"].get<int>() << "x" << Res["height"].get<int>()
+        << " | " << Sh["title"].get<std::string>() << " | "
+        << msStats(St["strips_ms"]) << " | " << msStats(St["no_strips_ms"])
+        << " | " << ratio(St["speedup"].get<double>()) << "x | "
+        << (St["same_bits"].get<bool>() ? "yes" : "**NO**") << " |\n";
+    }
+  O << "\n";
 
   const Json &FS = Results["fullscreen"];
   O << "## Phong, full screen " << FS["width"].get<int>() << "x"
@@ -1225,6 +1294,15 @@ int runBench(const BenchOptions &O) {
         Rows.push_back(std::move(Row));
       }
       Sh["rows"] = std::move(Rows);
+      auto Strips = benchStrips(E, BS, Span, Geometry, O.Runs);
+      if (!Strips)
+        return fail(Strips.diagnostics());
+      printf("  %-8s original with strips %s ms, without %s ms: %sx, %s\n",
+             BS.Name.c_str(), ms((*Strips)["strips_ms"]["median"]).c_str(),
+             ms((*Strips)["no_strips_ms"]["median"]).c_str(),
+             ratio((*Strips)["speedup"]).c_str(),
+             (*Strips)["same_bits"].get<bool>() ? "same bits" : "BITS DIFFER");
+      Sh["strips"] = std::move(*Strips);
       ShaderResults.push_back(std::move(Sh));
     }
     Res["shaders"] = std::move(ShaderResults);

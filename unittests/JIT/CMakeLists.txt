@@ -1,4 +1,5 @@
 shaderjit_unittest(JITTests
   AllowListTest.cpp
-  PhongReferenceTest.cpp)
+  PhongReferenceTest.cpp
+  PixelStripsTest.cpp)
 target_link_libraries(JITTests PRIVATE shaderjitRuntime shaderjit_llvm)

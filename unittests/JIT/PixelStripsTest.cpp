@@ -1,0 +1,233 @@
+//===- PixelStripsTest.cpp - Strips around uniform loops, on real kernels -===//
+///
+/// lib/JIT/PixelStrips.cpp on shaders rather than on hand-written IR (the
+/// lit test): Texture's kernels and a shader with every shape the rewrite
+/// handles walk strips and vectorize inside them, and every kernel gives
+/// the same bits with and without strips, on spans of every length around
+/// the strip width.
+///
+//===----------------------------------------------------------------------===//
+
+#include "JIT/PixelStrips.h"
+#include "Frontend/Frontend.h"
+#include "JIT/JIT.h"
+#include "Support/ShadeABI.h"
+#include "shaderjit/Engine.h"
+#include "shaderjit/Scene.h"
+#include "shaderjit/Shader.h"
+
+#include "llvm/IR/InstIterator.h"
+#include "llvm/IR/LLVMContext.h"
+#include "llvm/IR/Module.h"
+
+#include "gtest/gtest.h"
+
+#include <cstring>
+
+using namespace llvm;
+using namespace shaderjit;
+
+namespace {
+
+/// A uniform loop over an int parameter around noise and pow, a loop nested
+/// in it, a per-pixel branch and an early return after them, a condition
+/// whose first operand is uniform (`u || v`), and a per-pixel flag carried
+/// through the loop.
+const char *ShapesSource = R"(
+#pragma shaderjit param n default(3) range(0, 6)
+#pragma shaderjit param a default(0.5) range(0, 1)
+#pragma shaderjit param b default(2) range(1, 4)
+void Shapes(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+            Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+            PImageStruct dib, int n, double a, double b) {
+  Vec p = trans_vector(view_inverse, vec(i, j, depth));
+  double sum = 0.0, w = 1.0;
+  int flag = 0;
+  for (int k = 0; k < n; k++) {
+    sum = sum + w * noise(VecScalarMul(p, w));
+    for (int m = 0; m < 2; m++)
+      sum = sum + pow(fabs(surface_normal.y) + 0.25, b + m);
+    flag = flag ^ (sum > a);
+    w = w * 2.0;
+  }
+  if (a > 0.9 || surface_normal.x > 0.5) {
+    SetPixelColor(j, i, vec(1.0, sum, 0.0), dib);
+    return;
+  }
+  double g = sum > 0 ? sqrt(sum) : -sum * a;
+  SetPixelColor(j, i, vec(g, (double)flag, depth * b), dib);
+}
+)";
+
+std::shared_ptr<const Shader> shader(const std::string &Name) {
+  auto S =
+      Name == "shapes"
+          ? Shader::compileSource(ShapesSource, "shapes.c")
+          : Shader::compileSource(*Shader::shippedSource(Name), Name + ".c");
+  EXPECT_TRUE(S) << S.message();
+  return S ? *S : nullptr;
+}
+
+/// Builds and optimizes the original kernel with or without strips;
+/// LaneLoops counts the lane loops before optimization, and the result is
+/// the number of loops the loop vectorizer vectorized.
+unsigned vectorizedLoops(const Shader &S, bool Strips, unsigned &LaneLoops) {
+  LLVMContext Ctx;
+  auto M = loadShaderModule(S, Ctx);
+  EXPECT_TRUE(bool(M));
+  if (!M)
+    return 0;
+  KernelOptions Opts;
+  Opts.Strips = Strips;
+  buildKernel(**M, *(*M)->getFunction(shadeabi::ShadeFunction), "k",
+              KernelKind::Original, 0, Opts);
+  LaneLoops = 0;
+  for (BasicBlock &BB : *(*M)->getFunction("k.loop"))
+    LaneLoops += BB.getName().ends_with(".lanes");
+  auto E = JITEngine::get();
+  EXPECT_TRUE(bool(E));
+  if (!E)
+    return 0;
+  E->optimize(**M, MathMode::Exact);
+  unsigned N = 0;
+  for (Instruction &I : instructions(*(*M)->getFunction("k")))
+    if (MDNode *Loop = I.getMetadata(LLVMContext::MD_loop))
+      for (const MDOperand &Op : Loop->operands())
+        if (auto *Prop = dyn_cast_or_null<MDNode>(Op.get()))
+          if (auto *Name = dyn_cast<MDString>(Prop->getOperand(0)))
+            N += Name->getString() == "llvm.loop.isvectorized";
+  return N;
+}
+
+TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
+  for (const char *Name : {"texture", "shapes"}) {
+    auto S = shader(Name);
+    ASSERT_TRUE(S);
+    unsigned With = 0, Without = 0;
+    // Without strips the pixel loop is not innermost and stays scalar.
+    EXPECT_GE(vectorizedLoops(*S, true, With), 3u) << Name;
+    EXPECT_EQ(vectorizedLoops(*S, false, Without), 0u) << Name;
+    EXPECT_GE(With, 3u) << Name;
+    EXPECT_EQ(Without, 0u) << Name;
+  }
+}
+
+TEST(PixelStripsTest, LoopsThatVaryPerPixelKeepThePixelLoop) {
+  auto S = Shader::compileSource(R"(
+#pragma shaderjit param a default(0.5) range(0, 1)
+void Varying(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+             Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+             PImageStruct dib, double a) {
+  double x = 0.0;
+  int k = 0;
+  while (x < depth * a && k < 100) {
+    x = x + 0.125;
+    k = k + 1;
+  }
+  SetPixelColor(j, i, vec(x, a, 0.0), dib);
+}
+)",
+                                 "varying.c");
+  ASSERT_TRUE(S) << S.message();
+  unsigned LaneLoops = 0;
+  vectorizedLoops(**S, true, LaneLoops);
+  EXPECT_EQ(LaneLoops, 0u);
+}
+
+/// The first N pixels of Span.
+PixelSpan prefix(const PixelSpan &Span, size_t N) {
+  PixelSpan P;
+  auto Take = [&](auto &To, const auto &From) {
+    To.assign(From.begin(), From.begin() + std::min(N, From.size()));
+  };
+  Take(P.I, Span.I);
+  Take(P.J, Span.J);
+  Take(P.Depth, Span.Depth);
+  Take(P.NormalX, Span.NormalX);
+  Take(P.NormalY, Span.NormalY);
+  Take(P.NormalZ, Span.NormalZ);
+  Take(P.S, Span.S);
+  Take(P.T, Span.T);
+  Take(P.DsDx, Span.DsDx);
+  Take(P.DsDy, Span.DsDy);
+  Take(P.DtDx, Span.DtDx);
+  Take(P.DtDy, Span.DtDy);
+  Take(P.PixelIndex, Span.PixelIndex);
+  return P;
+}
+
+::testing::AssertionResult sameBits(const ColourPlanes &A,
+                                    const ColourPlanes &B) {
+  if (A.R.size() != B.R.size())
+    return ::testing::AssertionFailure() << "sizes differ";
+  for (size_t I = 0; I < A.R.size(); ++I)
+    if (std::memcmp(&A.R[I], &B.R[I], 8) || std::memcmp(&A.G[I], &B.G[I], 8) ||
+        std::memcmp(&A.B[I], &B.B[I], 8))
+      return ::testing::AssertionFailure()
+             << "pixel " << I << ": (" << A.R[I] << ", " << A.G[I] << ", "
+             << A.B[I] << ") against (" << B.R[I] << ", " << B.G[I] << ", "
+             << B.B[I] << ")";
+  return ::testing::AssertionSuccess();
+}
+
+TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
+  auto G = renderGBuffer(defaultScene(), 160, 120);
+  ASSERT_TRUE(G) << G.message();
+  size_t FloorIdx = 0;
+  while (FloorIdx + 1 < G->Objects.size() &&
+         G->Objects[FloorIdx].Name != "floor")
+    ++FloorIdx;
+  PixelSpan Floor = gatherPixels(*G, uint32_t(FloorIdx + 1));
+  const ObjectGeometry &Geometry = G->Objects[FloorIdx];
+  ASSERT_GT(Floor.size(), 300u);
+  KernelConfig With, Without;
+  With.DoubleOutput = Without.DoubleOutput = true;
+  Without.Strips = false;
+  struct Case {
+    const char *Shader;
+    std::vector<std::string> Set;
+  } Cases[] = {{"texture", {"flt_terms"}},
+               {"texture", {"red0"}},
+               {"texture", {"amplitude", "scale_x"}},
+               {"shapes", {"b"}},
+               {"shapes", {"n"}},
+               {"shapes", {"a"}}};
+  for (const Case &C : Cases) {
+    auto S = shader(C.Shader);
+    ASSERT_TRUE(S);
+    std::vector<double> Loaded, Moved;
+    for (const ParamInfo &P : S->params()) {
+      Loaded.push_back(P.Default);
+      bool InSet = std::find(C.Set.begin(), C.Set.end(), P.Name) != C.Set.end();
+      Moved.push_back(InSet ? P.at(0.8) : P.Default);
+    }
+    std::vector<double> U0 = makeUniforms(Geometry, Loaded),
+                        U1 = makeUniforms(Geometry, Moved);
+    auto OrigA = compileOriginal(*S, With),
+         OrigB = compileOriginal(*S, Without);
+    SpecializeOptions SA, SB;
+    SA.Kernel = With;
+    SB.Kernel = Without;
+    auto SpA = specialize(*S, C.Set, SA), SpB = specialize(*S, C.Set, SB);
+    ASSERT_TRUE(OrigA && OrigB && SpA && SpB);
+    for (size_t N : {size_t(1), size_t(7), size_t(63), size_t(64), size_t(65),
+                     size_t(200), Floor.size()}) {
+      SCOPED_TRACE(std::string(C.Shader) + " on " + C.Set[0] + ", " +
+                   std::to_string(N) + " pixels");
+      PixelSpan Span = prefix(Floor, N);
+      ColourPlanes A, B;
+      ASSERT_TRUE((*OrigA)->run(Span, U1, A));
+      ASSERT_TRUE((*OrigB)->run(Span, U1, B));
+      EXPECT_TRUE(sameBits(A, B)) << "original";
+      CacheBuffer CA = (*SpA)->allocateCache(N), CB = (*SpB)->allocateCache(N);
+      ASSERT_TRUE((*SpA)->runLoader(Span, U0, CA, A));
+      ASSERT_TRUE((*SpB)->runLoader(Span, U0, CB, B));
+      EXPECT_TRUE(sameBits(A, B)) << "loader";
+      ASSERT_TRUE((*SpA)->runReader(Span, U1, CA, A));
+      ASSERT_TRUE((*SpB)->runReader(Span, U1, CB, B));
+      EXPECT_TRUE(sameBits(A, B)) << "reader";
+    }
+  }
+}
+
+} // namespace
