@@ -14,8 +14,9 @@
 ///    shades the object.
 /// 3. Measured choice: the engine's cost estimate is a first guess. After
 ///    the loader, updates alternate between the reader and the
-///    unspecialized shader until each has run MeasuredRuns times; from then
-///    on the faster (by its fastest run) shades every update of this
+///    unspecialized shader until each has run MeasuredRuns times and one is
+///    clearly faster, or each has run MaxMeasuredRuns times; from then on
+///    the faster (by its fastest run) shades every update of this
 ///    selection.
 /// 4. The span's colours are scattered into the image.
 ///
@@ -32,14 +33,23 @@ namespace shaderjit {
 
 namespace {
 
-/// Runs of the reader and of the unspecialized shader before the choice.
-constexpr unsigned MeasuredRuns = 2;
+/// Runs of the reader and of the unspecialized shader before the choice:
+/// at least MeasuredRuns each, and while their fastest runs are within
+/// ClearMargin of each other, up to MaxMeasuredRuns (two runs of kernels
+/// this close pick the slower one too often).
+constexpr unsigned MeasuredRuns = 2, MaxMeasuredRuns = 6;
+constexpr double ClearMargin = 0.1;
 
 /// The fastest runs of the reader and the original on the selection.
 struct Measurement {
   std::vector<double> Reader, Original;
   bool done() const {
-    return Reader.size() >= MeasuredRuns && Original.size() >= MeasuredRuns;
+    size_t Runs = std::min(Reader.size(), Original.size());
+    if (Runs < MeasuredRuns)
+      return false;
+    double R = fastest(Reader), O = fastest(Original);
+    return Runs >= MaxMeasuredRuns ||
+           std::max(R, O) > (1 + ClearMargin) * std::min(R, O);
   }
   static double fastest(const std::vector<double> &T) {
     return T.empty() ? 0 : *std::min_element(T.begin(), T.end());
