@@ -245,12 +245,7 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   Idx->addIncoming(Next, Header);
   BranchInst *Latch = B.CreateCondBr(B.CreateICmpSLT(Next, End), Header, Exit);
   // Step 5: the vector loop's last iteration masks off the pixels past End.
-  MDNode *Predicate = MDNode::get(
-      Ctx, {MDString::get(Ctx, "llvm.loop.vectorize.predicate.enable"),
-            ConstantAsMetadata::get(ConstantInt::getTrue(Ctx))});
-  MDNode *LoopID = MDNode::getDistinct(Ctx, {nullptr, Predicate});
-  LoopID->replaceOperandWith(0, LoopID);
-  Latch->setMetadata(LLVMContext::MD_loop, LoopID);
+  foldTailWhenVectorized(*Latch);
   B.SetInsertPoint(Exit);
   B.CreateRetVoid();
   InlineFunctionInfo IFI;

@@ -469,13 +469,7 @@ void StripMiner::buildLaneLoop(BasicBlock *U) {
                                 /*HasNUW=*/true, /*HasNSW=*/true);
   BranchInst *Back =
       B.CreateCondBr(B.CreateICmpULT(LaneNext, Out.Lanes), Head, Tail);
-  // Vectorized with a masked last iteration, as the pixel loop would be.
-  MDNode *Predicate = MDNode::get(
-      Ctx, {MDString::get(Ctx, "llvm.loop.vectorize.predicate.enable"),
-            ConstantAsMetadata::get(ConstantInt::getTrue(Ctx))});
-  MDNode *LoopID = MDNode::getDistinct(Ctx, {nullptr, Predicate});
-  LoopID->replaceOperandWith(0, LoopID);
-  Back->setMetadata(LLVMContext::MD_loop, LoopID);
+  foldTailWhenVectorized(*Back);
   Lane->addIncoming(ConstantInt::get(I64, 0), U);
   Lane->addIncoming(LaneNext, Next);
 
@@ -635,6 +629,16 @@ bool StripMiner::run() {
 }
 
 } // namespace
+
+void foldTailWhenVectorized(BranchInst &Latch) {
+  LLVMContext &Ctx = Latch.getContext();
+  MDNode *Predicate = MDNode::get(
+      Ctx, {MDString::get(Ctx, "llvm.loop.vectorize.predicate.enable"),
+            ConstantAsMetadata::get(ConstantInt::getTrue(Ctx))});
+  MDNode *LoopID = MDNode::getDistinct(Ctx, {nullptr, Predicate});
+  LoopID->replaceOperandWith(0, LoopID);
+  Latch.setMetadata(LLVMContext::MD_loop, LoopID);
+}
 
 bool stripMinePixelLoop(PHINode &Index, BranchInst &Latch, PixelStrips &Out) {
   return StripMiner(Index, Latch, Out).run();

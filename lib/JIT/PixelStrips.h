@@ -40,6 +40,12 @@ struct PixelStrips {
   llvm::SmallPtrSet<llvm::BasicBlock *, 16> LaneLoops;
 };
 
+/// Asks the loop vectorizer to fold the tail of the loop whose latch is
+/// Latch into masked vector iterations instead of a scalar remainder loop:
+/// with the math library inlined, a remainder would be a second copy of
+/// the whole shader. The pixel loop and the lane loops use it.
+void foldTailWhenVectorized(llvm::BranchInst &Latch);
+
 /// Rewrites the pixel loop whose index is Index (stepping by one, exiting
 /// at Latch on `Index + 1 < End`) to walk strips of StripWidth pixels, if
 /// it contains a loop and every loop's control is uniform. Returns false
