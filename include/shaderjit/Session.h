@@ -89,7 +89,7 @@ struct FrameStats {
   double ShadeSeconds = 0;
   unsigned BytesPerPixel = 0;
   size_t Pixels = 0;
-  /// The reader's and the original shader's fastest times on this object
+  /// The reader's and the original shader's mean times on this object
   /// since the specialization was ready (0 until measured): what the
   /// session's choice between them rests on.
   double ReaderSeconds = 0, OriginalSeconds = 0;

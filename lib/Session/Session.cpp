@@ -13,11 +13,11 @@
 ///    depend on the set in place; without it, the unspecialized shader
 ///    shades the object.
 /// 3. Measured choice: the engine's cost estimate is a first guess. After
-///    the loader, updates alternate between the reader and the
-///    unspecialized shader until each has run MeasuredRuns times and one is
-///    clearly faster, or each has run MaxMeasuredRuns times; from then on
-///    the faster (by its fastest run) shades every update of this
-///    selection.
+///    the loader, updates take turns between the reader and the
+///    unspecialized shader, reader, original, original, reader, until each
+///    has run MeasuredRuns times and one is clearly faster, or each has run
+///    MaxMeasuredRuns times; from then on the faster (by its mean) shades
+///    every update of this selection.
 /// 4. The span's colours are scattered into the image.
 ///
 //===----------------------------------------------------------------------===//
@@ -34,28 +34,38 @@ namespace shaderjit {
 namespace {
 
 /// Runs of the reader and of the unspecialized shader before the choice:
-/// at least MeasuredRuns each, and while their fastest runs are within
+/// at least MeasuredRuns each, and while their means are within
 /// ClearMargin of each other, up to MaxMeasuredRuns (two runs of kernels
-/// this close pick the slower one too often).
+/// this close pick the slower one too often). Both even, for whole blocks.
 constexpr unsigned MeasuredRuns = 2, MaxMeasuredRuns = 6;
 constexpr double ClearMargin = 0.1;
 
-/// The fastest runs of the reader and the original on the selection.
+/// The reader's and the original's times on the selection, taken in blocks
+/// of four: reader, original, original, reader. A shader's cost may move
+/// with the slider's value (a texture's footprint, a loop's trip count);
+/// over a whole block a steady drift weighs on both alike.
 struct Measurement {
   std::vector<double> Reader, Original;
+  bool readerNext() const {
+    size_t K = (Reader.size() + Original.size()) % 4;
+    return K == 0 || K == 3;
+  }
   bool done() const {
-    size_t Runs = std::min(Reader.size(), Original.size());
-    if (Runs < MeasuredRuns)
+    size_t Runs = Reader.size();
+    if (Runs < MeasuredRuns || Runs != Original.size() || Runs % 2)
       return false;
-    double R = fastest(Reader), O = fastest(Original);
+    double R = mean(Reader), O = mean(Original);
     return Runs >= MaxMeasuredRuns ||
            std::max(R, O) > (1 + ClearMargin) * std::min(R, O);
   }
-  static double fastest(const std::vector<double> &T) {
-    return T.empty() ? 0 : *std::min_element(T.begin(), T.end());
+  static double mean(const std::vector<double> &T) {
+    double Sum = 0;
+    for (double V : T)
+      Sum += V;
+    return T.empty() ? 0 : Sum / double(T.size());
   }
   bool originalFaster() const {
-    return done() && fastest(Original) < fastest(Reader);
+    return done() && mean(Original) < mean(Reader);
   }
 };
 } // namespace
@@ -278,8 +288,8 @@ Status Session::Impl::shadeSelected() {
     F.LoaderSeconds = F.ShadeSeconds = T0.seconds();
     F.RanLoader = true;
     CacheStale = false;
-  } else if (Spec && (Measuring ? Timing.Reader.size() <= Timing.Original.size()
-                                : !Timing.originalFaster())) {
+  } else if (Spec &&
+             (Measuring ? Timing.readerNext() : !Timing.originalFaster())) {
     // The reader writes its channels into the loader's planes.
     if (Status Run = Spec->runReader(Span, U, Cache, C); !Run)
       return Run;
@@ -308,8 +318,8 @@ Status Session::Impl::shadeSelected() {
   if (Spec)
     F.BytesPerPixel = Spec->info().BytesPerPixel;
   F.Chosen = Spec && F.Source != FrameSource::Loader && !Measuring;
-  F.ReaderSeconds = Measurement::fastest(Timing.Reader);
-  F.OriginalSeconds = Measurement::fastest(Timing.Original);
+  F.ReaderSeconds = Measurement::mean(Timing.Reader);
+  F.OriginalSeconds = Measurement::mean(Timing.Original);
   scatterColours(Span, C, G.Width, Img.RGB);
   Last = F;
   return Ok{};

@@ -7,7 +7,10 @@
 /// the first frame; the session then times the reader against the
 /// unspecialized shader and keeps the faster), check every image against
 /// the unspecialized shader's, and print one line: the reader's speedup,
-/// and the slider's (the original's time over that of whichever shades it).
+/// and the slider's (the original's time over that of whichever shades it;
+/// while the session is still measuring, over that of its updates). Each
+/// speedup is the median over updates of the original's time at that
+/// update's values over the time of the kernel that shaded it.
 /// Then write the paper's Plates 1 and 2: the floor's amplitude at 12, then
 /// 6.
 ///
@@ -25,6 +28,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 namespace shaderjit {
 namespace tool {
@@ -63,11 +67,15 @@ bool matchesOriginal(const Session &S, const PixelSpan &Span,
 }
 
 /// Which kernel shades the slider: the reader, the original because it
-/// measured faster, or the original because the reader is its code.
-const char *shadesName(const Specialization *Sp, FrameSource Chosen) {
+/// measured faster, the original because the reader is its code, or both
+/// in turn while the session is still measuring them.
+const char *shadesName(const Specialization *Sp,
+                       std::optional<FrameSource> Chosen) {
   if (Sp && (Sp->info().ReaderIsOriginal || Sp->info().Unspecialized))
     return "=original";
-  return Chosen == FrameSource::Reader ? "reader" : "original";
+  if (!Chosen)
+    return "measuring";
+  return *Chosen == FrameSource::Reader ? "reader" : "original";
 }
 
 } // namespace
@@ -120,22 +128,21 @@ int runDemo(const DemoOptions &O) {
       if (Status St = S.waitForSpecialization(); !St)
         return fail(St.diagnostics());
       PixelSpan Span = gatherPixels(*G, uint32_t(Obj + 1));
-      std::vector<double> ReaderTimes, OriginalTimes, ChosenTimes;
+      // Speedups are paired: the original at each update's values over the
+      // kernel that shaded that update (a shader's cost can move with the
+      // value, as a texture's footprint does).
+      std::vector<double> ReaderTimes, OriginalTimes, ReaderSpeedups,
+          SliderSpeedups;
       double LoaderMs = 0;
       bool Verified = true;
-      FrameSource Chosen = FrameSource::Reader;
+      std::optional<FrameSource> Chosen;
       for (double V : sliderValues(P, O.Values)) {
         if (Status St = S.setValue(P.Name, V); !St)
           return fail(St.diagnostics());
         const FrameStats &F = S.lastFrame();
         if (F.RanLoader)
           LoaderMs = F.LoaderSeconds * 1e3;
-        if (F.Source == FrameSource::Reader)
-          ReaderTimes.push_back(F.ShadeSeconds * 1e3);
-        if (F.Chosen) {
-          Chosen = F.Source;
-          ChosenTimes.push_back(F.ShadeSeconds * 1e3);
-        }
+        double ShadeMs = std::max(F.ShadeSeconds * 1e3, 1e-6);
         // Compiled synchronously: no frame comes from the plain original.
         Verified &= F.Source != FrameSource::Original;
         std::vector<double> Values = S.objects()[Obj].Params;
@@ -145,20 +152,31 @@ int runDemo(const DemoOptions &O) {
                 Span, makeUniforms(G->Objects[Obj], Values), Want);
             !St)
           return fail(St.diagnostics());
-        OriginalTimes.push_back(T0.milliseconds());
+        double OrigMs = T0.milliseconds();
+        OriginalTimes.push_back(OrigMs);
         Verified &= matchesOriginal(S, Span, Want);
+        if (F.Source == FrameSource::Reader) {
+          ReaderTimes.push_back(ShadeMs);
+          ReaderSpeedups.push_back(OrigMs / ShadeMs);
+        }
+        // The slider's speed: the chosen kernel's updates once the session
+        // has chosen, else every update after the loader's.
+        if (F.Chosen && !Chosen)
+          SliderSpeedups.clear();
+        if (F.Chosen)
+          Chosen = F.Source;
+        if (!F.RanLoader && (F.Chosen || !Chosen))
+          SliderSpeedups.push_back(OrigMs / ShadeMs);
       }
       if (Status St = S.resetValues(); !St)
         return fail(St.diagnostics());
-      double Orig = median(OriginalTimes), Reader = median(ReaderTimes);
-      double Slider = median(ChosenTimes);
       AllVerified &= Verified;
       printf("%-12s %-10s %9.3f %9.3f %9.3f %6.1fx %6u %-9s %6.1fx  %s\n",
-             OS.Name.c_str(), P.Name.c_str(), Orig, LoaderMs, Reader,
-             Reader > 0 ? Orig / Reader : 0.0,
+             OS.Name.c_str(), P.Name.c_str(), median(OriginalTimes), LoaderMs,
+             median(ReaderTimes), median(ReaderSpeedups),
              S.specialization() ? S.specialization()->info().BytesPerPixel : 0,
              shadesName(S.specialization().get(), Chosen),
-             Slider > 0 ? Orig / Slider : 0.0, Verified ? "yes" : "NO");
+             median(SliderSpeedups), Verified ? "yes" : "NO");
     }
   }
 

@@ -49,11 +49,12 @@ TEST(SessionTest, TheFasterOfReaderAndOriginalShades) {
   size_t Obj = phongObject(S);
   ASSERT_TRUE(S.selectObject(Obj));
   ASSERT_TRUE(S.selectParams({"ks"}));
-  // The loader, then the reader and the original taking turns, then the
-  // faster of the two on every update.
+  // The loader, then the reader and the original taking turns (reader,
+  // original, original, reader), then the faster of the two on every
+  // update.
   std::vector<FrameSource> Want = {FrameSource::Loader, FrameSource::Reader,
-                                   FrameSource::Measuring, FrameSource::Reader,
-                                   FrameSource::Measuring};
+                                   FrameSource::Measuring,
+                                   FrameSource::Measuring, FrameSource::Reader};
   for (int K = 0; K < 8; ++K) {
     ASSERT_TRUE(S.setValue("ks", 0.1 * (K + 1)));
     const FrameStats &F = S.lastFrame();

@@ -288,7 +288,7 @@ test('frames name the kernel that shaded them', async () => {
   const seen = [];
   for (let k = 0; k < 6; ++k)
     seen.push((await update({ values: { red: 0.5 + k / 100 } })).source);
-  assert.deepEqual(seen.slice(0, 4), ['reader', 'measuring', 'reader', 'measuring']);
+  assert.deepEqual(seen.slice(0, 4), ['reader', 'measuring', 'measuring', 'reader']);
   assert.ok(['reader', 'original-faster'].includes(seen[4]), seen.join());
   assert.equal(seen[5], seen[4]);
   h = await update({ values: { red: 0.7 } });
