@@ -6,10 +6,10 @@
 /// A value is *varying* if it depends on the pixel: on the pixel index, on
 /// a load from it, on any store, or on control that does (an instruction
 /// under a varying branch, a phi where its paths join). Everything else is
-/// *uniform*. When every branch inside the shader's loops is uniform, the
-/// pixel loop's control flow is the same for every pixel, so it can run
-/// once per strip of StripWidth pixels, with each block's varying work in a
-/// *lane loop* over the strip:
+/// *uniform*. When every shader loop's control is uniform, the pixel loop's
+/// control flow, with the blocks under varying branches set aside, is the
+/// same for every pixel, so it can run once per strip of StripWidth pixels,
+/// with each block's varying work in a *lane loop* over the strip:
 ///
 ///   for (S = Begin; S < End; S += StripWidth) {   // the pixel loop
 ///     Lanes = min(End - S, StripWidth);
@@ -19,10 +19,11 @@
 ///     <B's uniform branch>
 ///   }
 ///
-/// A varying branch outside the shader's loops, with the blocks it
-/// controls up to where its paths join, moves into the lane loop of the
-/// block it ends: the vectorizer if-converts it there as it does in a
-/// loop-free shader. Varying values used in another lane loop than their
+/// A varying branch, with the blocks it controls up to where its paths
+/// join, moves into the lane loop of the block it ends: the vectorizer
+/// if-converts it there as it does in a loop-free shader. Inside a shader
+/// loop those blocks must stay within one iteration; a uniform branch that
+/// jumps into them is taken per lane too. Varying values used in another lane loop than their
 /// own go through slot arrays of StripWidth elements (one per lane), as do
 /// the varying phis of the uniform control flow (a shader loop's running
 /// sum); address arithmetic and loads of read-only memory (the inputs) are
