@@ -142,17 +142,12 @@ PixelSpan prefix(const PixelSpan &Span, size_t N) {
   };
   Take(P.I, Span.I);
   Take(P.J, Span.J);
-  Take(P.Depth, Span.Depth);
-  Take(P.NormalX, Span.NormalX);
-  Take(P.NormalY, Span.NormalY);
-  Take(P.NormalZ, Span.NormalZ);
-  Take(P.S, Span.S);
-  Take(P.T, Span.T);
-  Take(P.DsDx, Span.DsDx);
-  Take(P.DsDy, Span.DsDy);
-  Take(P.DtDx, Span.DtDx);
-  Take(P.DtDy, Span.DtDy);
   Take(P.PixelIndex, Span.PixelIndex);
+  for (std::vector<float> PixelSpan::*Plane :
+       {&PixelSpan::Depth, &PixelSpan::NormalX, &PixelSpan::NormalY,
+        &PixelSpan::NormalZ, &PixelSpan::S, &PixelSpan::T, &PixelSpan::DsDx,
+        &PixelSpan::DsDy, &PixelSpan::DtDx, &PixelSpan::DtDy})
+    Take(P.*Plane, Span.*Plane);
   return P;
 }
 
