@@ -31,8 +31,9 @@ namespace {
 
 /// A uniform loop over an int parameter around noise and pow, a loop nested
 /// in it, a per-pixel branch and an early return after them, a condition
-/// whose first operand is uniform (`u || v`), and a per-pixel flag carried
-/// through the loop.
+/// whose first operand is uniform (`u || v`), a per-pixel flag carried
+/// through the loop, and chains of equality tests (which LLVM turns into
+/// switches) on a uniform and on a per-pixel value.
 const char *ShapesSource = R"(
 #pragma shaderjit param n default(3) range(0, 6)
 #pragma shaderjit param a default(0.5) range(0, 1)
@@ -48,8 +49,21 @@ void Shapes(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
     for (int m = 0; m < 2; m++)
       sum = sum + pow(fabs(surface_normal.y) + 0.25, b + m);
     flag = flag ^ (sum > a);
-    w = w * 2.0;
+    int r = k % 3;
+    if (r == 0)
+      w = w * 2.0;
+    else if (r == 1)
+      w = w * 3.0;
+    else
+      w = w + 1.0;
   }
+  int c = i % 4;
+  if (c == 0)
+    sum = sum * 0.5;
+  else if (c == 2)
+    sum = sum + depth;
+  else if (c == 3)
+    sum = sum - depth;
   if (a > 0.9 || surface_normal.x > 0.5) {
     SetPixelColor(j, i, vec(1.0, sum, 0.0), dib);
     return;
