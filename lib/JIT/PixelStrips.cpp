@@ -23,11 +23,11 @@
 /// join, moves into the lane loop of the block it ends: the vectorizer
 /// if-converts it there as it does in a loop-free shader. Inside a shader
 /// loop those blocks must stay within one iteration; a uniform branch that
-/// jumps into them is taken per lane too. Varying values used in another lane loop than their
-/// own go through slot arrays of StripWidth elements (one per lane), as do
-/// the varying phis of the uniform control flow (a shader loop's running
-/// sum); address arithmetic and loads of read-only memory (the inputs) are
-/// recomputed instead. Per pixel, every instruction runs with the same
+/// jumps into them is taken per lane too. Varying values used in another lane
+/// loop than their own go through slot arrays of StripWidth elements (one per
+/// lane), as do the varying phis of the uniform control flow (a shader loop's
+/// running sum); address arithmetic and loads of read-only memory (the inputs)
+/// are recomputed instead. Per pixel, every instruction runs with the same
 /// operands as before, so the results are the same bits; only the order
 /// across pixels changes, which is why the loop may not read memory it
 /// writes.
@@ -69,6 +69,14 @@ private:
     /// the loop (reloads, recomputations) go after Cursor.
     Instruction *Cursor = nullptr;
     DenseMap<Value *, Value *> Local;
+    /// The block's varying instructions moved here, terminator included.
+    SmallVector<Instruction *, 32> Moved;
+  };
+
+  /// The blocks under a varying branch, up to Join, where its paths meet.
+  struct Region {
+    BasicBlock *Join = nullptr;
+    SmallVector<BasicBlock *, 8> Blocks;
   };
 
   bool matchLatch();
@@ -99,10 +107,11 @@ private:
   SmallPtrSet<const Value *, 32> Varying;
   /// A block under a varying branch -> the uniform block that branch ends.
   DenseMap<BasicBlock *, BasicBlock *> RegionEntry;
-  /// A varying branch's block -> where its paths join.
-  DenseMap<BasicBlock *, BasicBlock *> RegionJoin;
-  /// The varying phis of the uniform control flow, with their incoming
-  /// values and blocks as they were before the rewrite.
+  /// A varying branch's block -> the blocks it controls.
+  DenseMap<BasicBlock *, Region> Regions;
+  /// The varying phis of the uniform control flow (in order; the keys of
+  /// Incoming), with their incoming values and blocks as they were before
+  /// the rewrite.
   SmallVector<PHINode *, 8> Demoted;
   DenseMap<PHINode *, SmallVector<std::pair<Value *, BasicBlock *>, 2>>
       Incoming;
@@ -198,15 +207,17 @@ int StripMiner::markControlDependence(function_ref<void(Value *)> Mark) {
   int Changed = 0;
   for (BasicBlock *BB : Pixel->blocks()) {
     Instruction *T = BB->getTerminator();
-    if (!Varying.count(T) || RegionJoin.count(BB))
+    if (!Varying.count(T) || Regions.count(BB))
       continue;
     DomTreeNode *Node = PDT->getNode(BB);
     BasicBlock *Join =
         Node && Node->getIDom() ? Node->getIDom()->getBlock() : nullptr;
     if (!Join || !Pixel->contains(Join))
       return -1;
-    RegionJoin[BB] = Join;
-    for (BasicBlock *R : regionBlocks(BB, Join)) {
+    Region &Rg = Regions[BB];
+    Rg.Join = Join;
+    Rg.Blocks = regionBlocks(BB, Join);
+    for (BasicBlock *R : Rg.Blocks) {
       if (!Pixel->contains(R) || R == Index.getParent())
         return -1;
       for (Instruction &I : *R)
@@ -225,18 +236,15 @@ int StripMiner::markControlDependence(function_ref<void(Value *)> Mark) {
 /// the block whose branch must then be taken per lane too.
 bool StripMiner::findRegions(BasicBlock *&Widen) {
   RegionEntry.clear();
-  DenseMap<BasicBlock *, SmallVector<BasicBlock *, 8>> Blocks;
   SmallPtrSet<BasicBlock *, 8> Nested;
-  for (auto [U, Join] : RegionJoin)
-    Blocks[U] = regionBlocks(U, Join);
-  for (auto &[U, Under] : Blocks)
-    for (BasicBlock *R : Under)
-      if (Blocks.count(R))
+  for (auto &[U, Rg] : Regions)
+    for (BasicBlock *R : Rg.Blocks)
+      if (Regions.count(R))
         Nested.insert(R);
-  for (auto &[U, Under] : Blocks) {
+  for (auto &[U, Rg] : Regions) {
     if (Nested.count(U))
       continue;
-    for (BasicBlock *R : Under) {
+    for (BasicBlock *R : Rg.Blocks) {
       auto [It, New] = RegionEntry.try_emplace(R, U);
       if (!New && It->second != U)
         return false;
@@ -327,12 +335,12 @@ bool StripMiner::classify() {
   // The shader's loops keep uniform control: a varying branch and the
   // blocks it controls stay within one iteration of one loop, so that no
   // loop is entered, left or repeated per lane.
-  for (auto [U, Join] : RegionJoin) {
+  for (auto &[U, Rg] : Regions) {
     if (RegionEntry.count(U))
       continue;
-    Loop *L = LI->getLoopFor(U);
-    if (RegionEntry.count(Join) || LI->getLoopFor(Join) != L ||
-        LI->isLoopHeader(Join))
+    if (RegionEntry.count(Rg.Join) ||
+        LI->getLoopFor(Rg.Join) != LI->getLoopFor(U) ||
+        LI->isLoopHeader(Rg.Join))
       return false;
   }
   for (auto [R, U] : RegionEntry)
@@ -344,7 +352,7 @@ bool StripMiner::classify() {
     return T->isIntegerTy() || T->isFloatingPointTy() || T->isPointerTy();
   };
   auto RunOf = [&](BasicBlock *BB) {
-    BasicBlock *U = RegionEntry.lookup(BB);
+    BasicBlock *U = ownerOf(BB);
     return U ? U : BB;
   };
   SmallPtrSet<BasicBlock *, 16> NeedsLoop;
@@ -369,6 +377,10 @@ bool StripMiner::classify() {
     }
   }
   for (BasicBlock *BB : Pixel->blocks())
+    for (Instruction &I : *BB)
+      if (Varying.count(&I) && &I != &Index && recomputable(&I))
+        Recomputed[&I].assign(I.op_begin(), I.op_end());
+  for (BasicBlock *BB : Pixel->blocks())
     for (Instruction &I : *BB) {
       if (!Varying.count(&I) || &I == &Index || isa<PHINode>(I) ||
           I.getType()->isVoidTy())
@@ -381,17 +393,13 @@ bool StripMiner::classify() {
                              : User->getParent();
         if (!Pixel->contains(At))
           return false;
-        if (RunOf(At) != Own && !recomputable(&I) && !Slotable(I.getType()))
+        if (RunOf(At) != Own && !Recomputed.count(&I) && !Slotable(I.getType()))
           return false;
       }
     }
   for (BasicBlock *BB : Pixel->blocks())
     if (NeedsLoop.count(BB))
       Owners.push_back(BB);
-  for (BasicBlock *BB : Pixel->blocks())
-    for (Instruction &I : *BB)
-      if (Varying.count(&I) && &I != &Index && recomputable(&I))
-        Recomputed[&I].assign(I.op_begin(), I.op_end());
   return true;
 }
 
@@ -437,7 +445,8 @@ void StripMiner::buildLaneLoop(BasicBlock *U) {
   } else {
     // The varying branch and the blocks under it run inside the lane loop;
     // their way out to the join goes through its latch.
-    BasicBlock *Join = RegionJoin.lookup(U);
+    const Region &Rg = Regions.find(U)->second;
+    BasicBlock *Join = Rg.Join;
     Tail = BasicBlock::Create(Ctx, U->getName() + ".strip", &F,
                               Next->getNextNode());
     BranchInst::Create(Join, Tail);
@@ -445,9 +454,8 @@ void StripMiner::buildLaneLoop(BasicBlock *U) {
     for (BasicBlock *S : successors(Term))
       S->replacePhiUsesWith(U, Head);
     Term->replaceSuccessorWith(Join, Next);
-    for (auto [R, Entry] : RegionEntry)
-      if (Entry == U)
-        R->getTerminator()->replaceSuccessorWith(Join, Next);
+    for (BasicBlock *R : Rg.Blocks)
+      R->getTerminator()->replaceSuccessorWith(Join, Next);
     BranchInst::Create(Head, U);
   }
 
@@ -460,10 +468,12 @@ void StripMiner::buildLaneLoop(BasicBlock *U) {
     I->removeFromParent();
     I->insertInto(Head, Head->end());
   }
-  if (Branches)
+  if (Branches) {
     Term->insertInto(Head, Head->end());
-  else
+    Move.push_back(Term);
+  } else {
     BranchInst::Create(Next, Head);
+  }
 
   B.SetInsertPoint(Next);
   Value *LaneNext = B.CreateAdd(Lane, ConstantInt::get(I64, 1), "lane.next",
@@ -479,6 +489,7 @@ void StripMiner::buildLaneLoop(BasicBlock *U) {
   LL.Lane = Lane;
   LL.Cursor = PixelIdx;
   LL.Local[&Index] = PixelIdx;
+  LL.Moved = std::move(Move);
   HeadOwner[Head] = U;
   Out.LaneLoops.insert(Head);
 }
@@ -513,7 +524,7 @@ Value *StripMiner::valueIn(Value *V, BasicBlock *Owner) {
   if (Value *Known = LL.Local.lookup(V))
     return Known;
   auto *PN = dyn_cast<PHINode>(I);
-  bool IsDemoted = PN && is_contained(Demoted, PN);
+  bool IsDemoted = PN && Incoming.count(PN);
   if (!IsDemoted && (!Varying.count(I) || ownerOf(I->getParent()) == Owner))
     return V;
   Value *Result;
@@ -583,20 +594,10 @@ bool StripMiner::run() {
       for (unsigned K = 0; K < I.getNumOperands(); ++K)
         I.setOperand(K, valueIn(I.getOperand(K), Owner));
   }
-  for (BasicBlock *U : Owners) {
-    BasicBlock *Head = Loops[U].Head;
-    SmallVector<Instruction *, 64> Body;
-    for (Instruction &I : *Head)
-      Body.push_back(&I);
-    for (Instruction *I : Body) {
-      if (I == Loops[U].Lane || Loops[U].Local.count(I) ||
-          llvm::any_of(Loops[U].Local,
-                       [&](auto &KV) { return KV.second == I; }))
-        continue;
+  for (BasicBlock *U : Owners)
+    for (Instruction *I : Loops[U].Moved)
       for (unsigned K = 0; K < I->getNumOperands(); ++K)
         I->setOperand(K, valueIn(I->getOperand(K), U));
-    }
-  }
   // A demoted phi's incoming value is stored at the end of its block.
   for (PHINode *PN : Demoted) {
     AllocaInst *Slot = slotOf(PN);
@@ -614,7 +615,7 @@ bool StripMiner::run() {
   }
   // Varying values read in another lane loop are stored where computed.
   for (auto &[I, Slot] : Slots) {
-    if (isa<PHINode>(I) && is_contained(Demoted, cast<PHINode>(I)))
+    if (auto *PN = dyn_cast<PHINode>(I); PN && Incoming.count(PN))
       continue;
     BasicBlock *Owner = ownerOf(I->getParent());
     Instruction *After = isa<PHINode>(I)
