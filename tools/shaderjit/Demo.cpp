@@ -132,7 +132,7 @@ int runDemo(const DemoOptions &O) {
       // kernel that shaded that update (a shader's cost can move with the
       // value, as a texture's footprint does).
       std::vector<double> ReaderTimes, OriginalTimes, ReaderSpeedups,
-          SliderSpeedups;
+          MeasuringSpeedups, ChosenSpeedups;
       double LoaderMs = 0;
       bool Verified = true;
       std::optional<FrameSource> Chosen;
@@ -159,14 +159,11 @@ int runDemo(const DemoOptions &O) {
           ReaderTimes.push_back(ShadeMs);
           ReaderSpeedups.push_back(OrigMs / ShadeMs);
         }
-        // The slider's speed: the chosen kernel's updates once the session
-        // has chosen, else every update after the loader's.
-        if (F.Chosen && !Chosen)
-          SliderSpeedups.clear();
+        if (!F.RanLoader)
+          (F.Chosen ? ChosenSpeedups : MeasuringSpeedups)
+              .push_back(OrigMs / ShadeMs);
         if (F.Chosen)
           Chosen = F.Source;
-        if (!F.RanLoader && (F.Chosen || !Chosen))
-          SliderSpeedups.push_back(OrigMs / ShadeMs);
       }
       if (Status St = S.resetValues(); !St)
         return fail(St.diagnostics());
@@ -176,7 +173,10 @@ int runDemo(const DemoOptions &O) {
              median(ReaderTimes), median(ReaderSpeedups),
              S.specialization() ? S.specialization()->info().BytesPerPixel : 0,
              shadesName(S.specialization().get(), Chosen),
-             median(SliderSpeedups), Verified ? "yes" : "NO");
+             // The slider's speed: the chosen kernel's updates once the
+             // session has chosen, else the measuring updates'.
+             median(Chosen ? ChosenSpeedups : MeasuringSpeedups),
+             Verified ? "yes" : "NO");
     }
   }
 
