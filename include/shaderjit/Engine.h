@@ -40,6 +40,11 @@ struct KernelConfig {
   /// same for every pixel, so that the work inside them vectorizes
   /// (docs/runtime.md). Exact either way; off only to measure the gain.
   bool Strips = true;
+  /// The vector width the kernels' loops vectorize at, in bits: 0 for the
+  /// widest registers the CPU has (512 with AVX-512, where LLVM would pick
+  /// 256), or a width to prefer, e.g. 256 to measure against it. Exact
+  /// either way (docs/runtime.md).
+  unsigned VectorBits = 0;
 };
 
 /// Colour planes of a span, float or double per KernelConfig::DoubleOutput.
@@ -78,6 +83,11 @@ public:
 /// The largest per-pixel cache a specialization may allocate: half the
 /// machine's physical memory.
 size_t maxCacheBytes();
+
+/// The vector width, in bits, that kernels compiled with Config vectorize
+/// at on this machine (KernelConfig::VectorBits resolved); 0 where the
+/// target keeps its own choice.
+unsigned kernelVectorBits(const KernelConfig &Config);
 
 /// Compiles the unspecialized shader with the process's JIT.
 Result<std::shared_ptr<const OriginalKernel>>

@@ -42,6 +42,8 @@ struct KernelOptions {
   /// Walk strips of pixels around the shader's uniform loops so that the
   /// work in them vectorizes (PixelStrips.h).
   bool Strips = true;
+  /// The kernel's "prefer-vector-width" in bits; 0 leaves the target's.
+  unsigned VectorBits = 0;
 };
 
 /// Wraps Body, a function with the shade signature (ShadeABI.h) followed,
@@ -127,6 +129,10 @@ public:
 
   /// The host CPU name and features: part of every cache key.
   const std::string &targetDescription() const;
+
+  /// The width of the host's widest vector registers, in bits (512 with
+  /// AVX-512F, else 0: the target's own choice).
+  unsigned widestVectorBits() const;
 
   struct Impl;
   explicit JITEngine(std::unique_ptr<Impl> I);

@@ -178,6 +178,13 @@ std::vector<std::string> JITEngine::allowedSymbols() {
 
 const std::string &JITEngine::targetDescription() const { return P->Target; }
 
+unsigned JITEngine::widestVectorBits() const {
+  for (StringRef F : P->JTMB.getFeatures().getFeatures())
+    if (F == "+avx512f")
+      return 512;
+  return 0;
+}
+
 Expected<JITEngine &> JITEngine::get() {
   static std::once_flag Once;
   static std::unique_ptr<JITEngine> Engine;

@@ -161,6 +161,8 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
   for (const char *A : {"target-cpu", "target-features", "tune-cpu"})
     if (Body.hasFnAttribute(A))
       Loop->addFnAttr(Body.getFnAttribute(A));
+  if (Opts.VectorBits)
+    Loop->addFnAttr("prefer-vector-width", std::to_string(Opts.VectorBits));
   for (unsigned K = 0; K < LoopTys.size() - 2; ++K)
     Loop->addParamAttr(K, Attribute::NoAlias);
   Argument *In[NumPixelInputs];
@@ -263,9 +265,10 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
       FunctionType::get(Type::getVoidTy(Ctx), {Ptr, I64, I64}, false),
       GlobalValue::ExternalLinkage, Name, M);
   Kernel->addFnAttr(Attribute::NoUnwind);
-  for (const char *A : {"target-cpu", "target-features", "tune-cpu"})
-    if (Body.hasFnAttribute(A))
-      Kernel->addFnAttr(Body.getFnAttribute(A));
+  for (const char *A :
+       {"target-cpu", "target-features", "tune-cpu", "prefer-vector-width"})
+    if (Loop->hasFnAttribute(A))
+      Kernel->addFnAttr(Loop->getFnAttribute(A));
   B.SetInsertPoint(BasicBlock::Create(Ctx, "entry", Kernel));
   auto *ArgsTy = ArrayType::get(Ptr, NumFields);
   Argument *KArgs = Kernel->getArg(0);

@@ -18,6 +18,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "shaderjit/Engine.h"
+#include "Runtime/KernelRun.h"
 #include "Runtime/SpecializationImpl.h"
 #include "shaderjit/Timing.h"
 
@@ -193,7 +194,8 @@ std::string Engine::cacheKey(const Shader &S,
     Key += "|no-strips";
   Key += "|llvm-" LLVM_VERSION_STRING "|";
   if (auto E = JITEngine::get())
-    Key += E->targetDescription();
+    Key += "vector-" + std::to_string(kernelOptions(Config, *E).VectorBits) +
+           "|" + E->targetDescription();
   else
     llvm::consumeError(E.takeError());
   return Key;

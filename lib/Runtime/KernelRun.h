@@ -2,6 +2,7 @@
 #ifndef SHADERJIT_RUNTIME_KERNELRUN_H
 #define SHADERJIT_RUNTIME_KERNELRUN_H
 
+#include "JIT/JIT.h"
 #include "JIT/Kernel.h"
 #include "shaderjit/Engine.h"
 
@@ -13,6 +14,10 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
                           const std::vector<double> &Uniforms,
                           const CacheBuffer *Cache, ColourPlanes *Out,
                           bool DoubleOutput);
+
+/// The kernel builder's options for Config on this JIT's target
+/// (KernelConfig::VectorBits 0 resolved to the widest registers).
+KernelOptions kernelOptions(const KernelConfig &Config, const JITEngine &JIT);
 
 /// The error for a kernel stopped by its iteration budget.
 Diagnostic budgetExceeded(const std::string &Shader);

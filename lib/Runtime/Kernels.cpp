@@ -137,6 +137,25 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
   return A;
 }
 
+KernelOptions kernelOptions(const KernelConfig &Config, const JITEngine &JIT) {
+  KernelOptions Opts;
+  Opts.Mode = Config.Fast ? MathMode::Fast : MathMode::Exact;
+  Opts.DoubleOutput = Config.DoubleOutput;
+  Opts.Strips = Config.Strips;
+  Opts.VectorBits =
+      Config.VectorBits ? Config.VectorBits : JIT.widestVectorBits();
+  return Opts;
+}
+
+unsigned kernelVectorBits(const KernelConfig &Config) {
+  Expected<JITEngine &> Engine = JITEngine::get();
+  if (!Engine) {
+    consumeError(Engine.takeError());
+    return Config.VectorBits;
+  }
+  return kernelOptions(Config, *Engine).VectorBits;
+}
+
 Result<std::shared_ptr<const OriginalKernel>>
 compileOriginal(const Shader &S, const KernelConfig &Config) {
   auto Fail = [&](Error E) {
@@ -151,10 +170,7 @@ compileOriginal(const Shader &S, const KernelConfig &Config) {
   if (!M)
     return Fail(M.takeError());
   Function *Shade = (*M)->getFunction(shadeabi::ShadeFunction);
-  KernelOptions Opts;
-  Opts.Mode = Config.Fast ? MathMode::Fast : MathMode::Exact;
-  Opts.DoubleOutput = Config.DoubleOutput;
-  Opts.Strips = Config.Strips;
+  KernelOptions Opts = kernelOptions(Config, *Engine);
   buildKernel(**M, *Shade, "sj.original", KernelKind::Original, 0, Opts);
   auto Code = Engine->compile(std::move(*M), std::move(Ctx), {"sj.original"},
                               Opts.Mode);

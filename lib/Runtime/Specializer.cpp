@@ -212,10 +212,7 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   registerShaderjitPasses(PB);
   AnalysisManagers AM(PB);
 
-  KernelOptions KOpts;
-  KOpts.Mode = Options.Kernel.Fast ? MathMode::Fast : MathMode::Exact;
-  KOpts.DoubleOutput = Options.Kernel.DoubleOutput;
-  KOpts.Strips = Options.Kernel.Strips;
+  KernelOptions KOpts = kernelOptions(Options.Kernel, *Engine);
   std::vector<std::string> Names;
   if (Options.Kernel.Reassociate)
     reassociateForCaching(*F, AM.FAM);

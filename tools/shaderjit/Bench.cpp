@@ -47,6 +47,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -253,7 +254,13 @@ struct BenchShader {
   /// Indexed by mode (0 exact, 1 fast, 2 exact with reassociation).
   std::shared_ptr<const OriginalKernel> Original[3];
   std::vector<std::shared_ptr<const Specialization>> Specs[3];
+  /// Exact, at 256-bit vectors, where the default is wider.
+  std::shared_ptr<const OriginalKernel> NarrowOriginal;
+  std::vector<std::shared_ptr<const Specialization>> NarrowSpecs;
 };
+
+/// The vector width the narrow kernels of the vector-width table use.
+constexpr unsigned NarrowVectorBits = 256;
 
 const char *ModeNames[2] = {"exact", "fast"};
 /// Exact math with KernelConfig::Reassociate: measured only where it
@@ -341,6 +348,25 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   return J;
 }
 
+/// Times A and B interleaved, in the order A B, B A, ..., so that a drift
+/// in the machine's load weighs on both alike.
+std::pair<Stats, Stats> timeInterleaved(const std::function<void()> &A,
+                                        const std::function<void()> &B,
+                                        int Runs) {
+  std::vector<double> TA, TB;
+  auto Time = [](const std::function<void()> &F, std::vector<double> &T) {
+    Stopwatch W;
+    F();
+    T.push_back(W.milliseconds());
+  };
+  for (int R = 0; R < Runs; ++R) {
+    bool AFirst = R % 2 == 0;
+    Time(AFirst ? A : B, AFirst ? TA : TB);
+    Time(AFirst ? B : A, AFirst ? TB : TA);
+  }
+  return {summarize(TA), summarize(TB)};
+}
+
 /// The exact original with and without strips around the shader's loops
 /// (KernelConfig::Strips), timed interleaved: what the strips gain, and
 /// that they change no bit.
@@ -357,20 +383,61 @@ Result<Json> benchStrips(Engine &E, const BenchShader &BS,
   ColourPlanes A, B;
   Strips.run(Span, U, A);
   (*Plain)->run(Span, U, B);
-  std::vector<double> TA, TB;
-  for (int R = 0; R < Runs; ++R) {
-    Stopwatch T0;
-    Strips.run(Span, U, A);
-    TA.push_back(T0.milliseconds());
-    T0.restart();
-    (*Plain)->run(Span, U, B);
-    TB.push_back(T0.milliseconds());
-  }
-  Stats SA = summarize(TA), SB = summarize(TB);
+  auto [SA, SB] = timeInterleaved([&] { Strips.run(Span, U, A); },
+                                  [&] { (*Plain)->run(Span, U, B); }, Runs);
   return Json{{"strips_ms", toJson(SA)},
               {"no_strips_ms", toJson(SB)},
               {"speedup", SA.Median > 0 ? SB.Median / SA.Median : 0.0},
               {"same_bits", comparePlanes(A, B).exact()}};
+}
+
+/// The exact original and every exact reader at the default vector width
+/// (the widest the CPU has) against NarrowVectorBits, timed interleaved:
+/// the measurement behind the default, and that the width changes no bit.
+/// Readers that are the original are left out (their row is the first).
+Json benchVectorWidth(const BenchShader &BS, const PixelSpan &Span,
+                      const ObjectGeometry &Geometry, int Runs) {
+  if (!BS.NarrowOriginal)
+    return Json{{"skipped", "the kernels' vectors are not wider than " +
+                                std::to_string(NarrowVectorBits) + " bits"}};
+  Json Rows = Json::array();
+  auto Row = [&](const std::string &Kernel, const std::pair<Stats, Stats> &T,
+                 bool Same) {
+    Rows.push_back(
+        Json{{"kernel", Kernel},
+             {"default_ms", toJson(T.first)},
+             {"narrow_ms", toJson(T.second)},
+             {"speedup",
+              T.first.Median > 0 ? T.second.Median / T.first.Median : 0.0},
+             {"same_bits", Same}});
+  };
+  std::vector<double> U0 = makeUniforms(Geometry, BS.Values);
+  ColourPlanes A, B;
+  const OriginalKernel &Wide = *BS.Original[0], &Narrow = *BS.NarrowOriginal;
+  Wide.run(Span, U0, A);
+  Narrow.run(Span, U0, B);
+  auto T = timeInterleaved([&] { Wide.run(Span, U0, A); },
+                           [&] { Narrow.run(Span, U0, B); }, Runs);
+  Row("user shader", T, comparePlanes(A, B).exact());
+  for (size_t K = 0; K < BS.Program->params().size(); ++K) {
+    const Specialization &SW = *BS.Specs[0][K], &SN = *BS.NarrowSpecs[K];
+    if (SW.info().Unspecialized || SW.info().ReaderIsOriginal)
+      continue;
+    std::vector<double> Moved = BS.Values;
+    Moved[K] = movedValue(BS.Program->params()[K], Moved[K]);
+    std::vector<double> U1 = makeUniforms(Geometry, Moved);
+    CacheBuffer CW = SW.allocateCache(Span.size()),
+                CN = SN.allocateCache(Span.size());
+    SW.runLoader(Span, U0, CW, A);
+    SN.runLoader(Span, U0, CN, B);
+    auto TR = timeInterleaved([&] { SW.runReader(Span, U1, CW, A); },
+                              [&] { SN.runReader(Span, U1, CN, B); }, Runs);
+    Row("reader, " + BS.Program->params()[K].Name, TR,
+        comparePlanes(A, B).exact());
+  }
+  return Json{{"default_bits", kernelVectorBits(KernelConfig())},
+              {"narrow_bits", NarrowVectorBits},
+              {"rows", std::move(Rows)}};
 }
 
 std::string ms(double V);
@@ -387,6 +454,31 @@ void printRow(const std::string &Shader, const std::string &Param,
          ratio(Ex["ratio"].get<double>()).c_str(),
          Ex["bytes_per_pixel"].get<unsigned>(),
          Ex["verified"].get<bool>() ? "verified" : "NOT VERIFIED");
+  fflush(stdout);
+}
+
+/// The vector-width comparison of one shader, in one line.
+void printVectorWidth(const std::string &Shader, const Json &VW) {
+  if (VW.contains("skipped")) {
+    printf("  %-8s vector width: %s\n", Shader.c_str(),
+           VW["skipped"].get<std::string>().c_str());
+    return;
+  }
+  std::vector<double> Readers;
+  bool Same = true;
+  for (const Json &R : VW["rows"]) {
+    Same &= R["same_bits"].get<bool>();
+    if (&R != &VW["rows"][0])
+      Readers.push_back(R["speedup"].get<double>());
+  }
+  std::sort(Readers.begin(), Readers.end());
+  printf("  %-8s %u-bit vectors against %u: user shader %sx", Shader.c_str(),
+         VW["default_bits"].get<unsigned>(), VW["narrow_bits"].get<unsigned>(),
+         ratio(VW["rows"][0]["speedup"].get<double>()).c_str());
+  if (!Readers.empty())
+    printf(", readers %s-%sx", ratio(Readers.front()).c_str(),
+           ratio(Readers.back()).c_str());
+  printf(", %s\n", Same ? "same bits" : "BITS DIFFER");
   fflush(stdout);
 }
 
@@ -797,6 +889,21 @@ Json evaluateTargets(const Json &Results) {
                        "same bits", Same ? 1 : 0, Same ? "same" : "differ",
                        Same));
   }
+  // The vector width changes no bit, at any size.
+  unsigned Kernels = 0, Differ = 0;
+  for (const Json &Res : Results["resolutions"])
+    for (const Json &Sh : Res["shaders"])
+      for (const Json &R : Sh["vector_width"].value("rows", Json::array())) {
+        ++Kernels;
+        Differ += !R["same_bits"].get<bool>();
+      }
+  if (Kernels)
+    T.push_back(target("Every kernel of the vector-width table: the same bits "
+                       "at both widths",
+                       "same bits", Differ,
+                       std::to_string(Kernels - Differ) + " of " +
+                           std::to_string(Kernels) + " the same",
+                       Differ == 0));
 
   const Json &FS = Results["fullscreen"];
   std::string FSize = std::to_string(FS["width"].get<int>()) + "x" +
@@ -941,6 +1048,53 @@ std::string markdown(const Json &Results) {
         << (St["same_bits"].get<bool>() ? "yes" : "**NO**") << " |\n";
     }
   O << "\n";
+
+  O << "## Vector width\n\n";
+  bool Skipped = false;
+  for (const Json &Res : Results["resolutions"])
+    for (const Json &Sh : Res["shaders"])
+      Skipped |= Sh["vector_width"].contains("skipped");
+  if (Skipped) {
+    O << "Not measured: "
+      << Results["resolutions"][0]["shaders"][0]["vector_width"]["skipped"]
+             .get<std::string>()
+      << ".\n\n";
+  } else {
+    const Json &VW0 = Results["resolutions"][0]["shaders"][0]["vector_width"];
+    unsigned Bits = VW0["default_bits"], Narrow = VW0["narrow_bits"];
+    std::vector<double> All;
+    for (const Json &Res : Results["resolutions"])
+      for (const Json &Sh : Res["shaders"])
+        for (const Json &R : Sh["vector_width"]["rows"])
+          All.push_back(R["speedup"].get<double>());
+    std::sort(All.begin(), All.end());
+    unsigned Faster =
+        std::count_if(All.begin(), All.end(), [](double V) { return V > 1.0; });
+    O << "Every exact kernel of the tables above that is not the original "
+         "(and the original), compiled at "
+      << Bits << "-bit vectors (the default: the widest this CPU has) and at "
+      << Narrow
+      << "-bit vectors (KernelConfig::VectorBits), timed interleaved in the "
+         "same run. The speedup is the "
+      << Narrow << "-bit time over the " << Bits << "-bit one; above 1, the "
+      << "default is faster. Over all " << All.size() << " rows: median "
+      << ratio(All[All.size() / 2]) << "x, " << ratio(All.front()) << "x to "
+      << ratio(All.back()) << "x, faster in " << Faster << ".\n\n"
+      << "| Size | Shader | Kernel | " << Bits << "-bit | " << Narrow
+      << "-bit | Speedup | Same bits |\n"
+         "| --- | --- | --- | ---: | ---: | ---: | :---: |\n";
+    for (const Json &Res : Results["resolutions"])
+      for (const Json &Sh : Res["shaders"])
+        for (const Json &R : Sh["vector_width"]["rows"])
+          O << "| " << Res["width"].get<int>() << "x"
+            << Res["height"].get<int>() << " | "
+            << Sh["title"].get<std::string>() << " | "
+            << R["kernel"].get<std::string>() << " | "
+            << msStats(R["default_ms"]) << " | " << msStats(R["narrow_ms"])
+            << " | " << ratio(R["speedup"].get<double>()) << "x | "
+            << (R["same_bits"].get<bool>() ? "yes" : "**NO**") << " |\n";
+    O << "\n";
+  }
 
   const Json &FS = Results["fullscreen"];
   O << "## Phong, full screen " << FS["width"].get<int>() << "x"
@@ -1244,6 +1398,23 @@ int runBench(const BenchOptions &O) {
     }
     Sp["params"] = std::move(Rows);
     Specialization.push_back(std::move(Sp));
+    // The vector-width table's narrow kernels (not in the latency rows).
+    if (kernelVectorBits(KernelConfig()) > NarrowVectorBits) {
+      KernelConfig Narrow;
+      Narrow.VectorBits = NarrowVectorBits;
+      auto Orig = E.original(*BS.Program, Narrow);
+      if (!Orig)
+        return fail(Orig.diagnostics());
+      BS.NarrowOriginal = *Orig;
+      SpecializeOptions SO;
+      SO.Kernel = Narrow;
+      for (const ParamInfo &P : BS.Program->params()) {
+        auto Spec = E.specialize(*BS.Program, {P.Name}, SO);
+        if (!Spec)
+          return fail(Spec.diagnostics());
+        BS.NarrowSpecs.push_back(*Spec);
+      }
+    }
   }
 
   Json Resolutions = Json::array();
@@ -1303,6 +1474,8 @@ int runBench(const BenchOptions &O) {
              ratio((*Strips)["speedup"]).c_str(),
              (*Strips)["same_bits"].get<bool>() ? "same bits" : "BITS DIFFER");
       Sh["strips"] = std::move(*Strips);
+      Sh["vector_width"] = benchVectorWidth(BS, Span, Geometry, O.Runs);
+      printVectorWidth(BS.Name, Sh["vector_width"]);
       ShaderResults.push_back(std::move(Sh));
     }
     Res["shaders"] = std::move(ShaderResults);

@@ -3,8 +3,9 @@
 /// lib/JIT/PixelStrips.cpp on shaders rather than on hand-written IR (the
 /// lit test): Texture's kernels and a shader with every shape the rewrite
 /// handles walk strips and vectorize inside them, and every kernel gives
-/// the same bits with and without strips, on spans of every length around
-/// the strip width.
+/// the same bits with and without strips, and at 256- and 512-bit vectors
+/// (KernelConfig::VectorBits), on spans of every length around the strip
+/// width and the vector widths.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -82,17 +83,17 @@ std::shared_ptr<const Shader> shader(const std::string &Name) {
   return S ? *S : nullptr;
 }
 
-/// Builds and optimizes the original kernel with or without strips;
-/// LaneLoops counts the lane loops before optimization, and the result is
-/// the number of loops the loop vectorizer vectorized.
-unsigned vectorizedLoops(const Shader &S, bool Strips, unsigned &LaneLoops) {
+/// Builds and optimizes the original kernel with Opts; LaneLoops counts the
+/// lane loops before optimization, Widest (if given) the most doubles in
+/// one vector after it, and the result is the number of loops the loop
+/// vectorizer vectorized.
+unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
+                         unsigned &LaneLoops, unsigned *Widest = nullptr) {
   LLVMContext Ctx;
   auto M = loadShaderModule(S, Ctx);
   EXPECT_TRUE(bool(M));
   if (!M)
     return 0;
-  KernelOptions Opts;
-  Opts.Strips = Strips;
   buildKernel(**M, *(*M)->getFunction(shadeabi::ShadeFunction), "k",
               KernelKind::Original, 0, Opts);
   LaneLoops = 0;
@@ -104,13 +105,23 @@ unsigned vectorizedLoops(const Shader &S, bool Strips, unsigned &LaneLoops) {
     return 0;
   E->optimize(**M, MathMode::Exact);
   unsigned N = 0;
-  for (Instruction &I : instructions(*(*M)->getFunction("k")))
+  for (Instruction &I : instructions(*(*M)->getFunction("k"))) {
+    if (auto *VT = dyn_cast<FixedVectorType>(I.getType()))
+      if (Widest && VT->getElementType()->isDoubleTy())
+        *Widest = std::max(*Widest, unsigned(VT->getNumElements()));
     if (MDNode *Loop = I.getMetadata(LLVMContext::MD_loop))
       for (const MDOperand &Op : Loop->operands())
         if (auto *Prop = dyn_cast_or_null<MDNode>(Op.get()))
           if (auto *Name = dyn_cast<MDString>(Prop->getOperand(0)))
             N += Name->getString() == "llvm.loop.isvectorized";
+  }
   return N;
+}
+
+KernelOptions withStrips(bool Strips) {
+  KernelOptions Opts;
+  Opts.Strips = Strips;
+  return Opts;
 }
 
 TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
@@ -119,8 +130,8 @@ TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
     ASSERT_TRUE(S);
     unsigned With = 0, Without = 0;
     // Without strips the pixel loop is not innermost and stays scalar.
-    EXPECT_GE(vectorizedLoops(*S, true, With), 3u) << Name;
-    EXPECT_EQ(vectorizedLoops(*S, false, Without), 0u) << Name;
+    EXPECT_GE(vectorizedLoops(*S, withStrips(true), With), 3u) << Name;
+    EXPECT_EQ(vectorizedLoops(*S, withStrips(false), Without), 0u) << Name;
     EXPECT_GE(With, 3u) << Name;
     EXPECT_EQ(Without, 0u) << Name;
   }
@@ -144,7 +155,7 @@ void Varying(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
                                  "varying.c");
   ASSERT_TRUE(S) << S.message();
   unsigned LaneLoops = 0;
-  vectorizedLoops(**S, true, LaneLoops);
+  vectorizedLoops(**S, withStrips(true), LaneLoops);
   EXPECT_EQ(LaneLoops, 0u);
 }
 
@@ -179,7 +190,10 @@ PixelSpan prefix(const PixelSpan &Span, size_t N) {
   return ::testing::AssertionSuccess();
 }
 
-TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
+/// Originals, loaders and readers compiled with ConfigA and with ConfigB give
+/// the same bits on the floor's first N pixels, for N around the strip and
+/// vector widths and the whole floor.
+void expectSameBits(KernelConfig ConfigA, KernelConfig ConfigB) {
   auto G = renderGBuffer(defaultScene(), 160, 120);
   ASSERT_TRUE(G) << G.message();
   size_t FloorIdx = 0;
@@ -189,9 +203,7 @@ TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
   PixelSpan Floor = gatherPixels(*G, uint32_t(FloorIdx + 1));
   const ObjectGeometry &Geometry = G->Objects[FloorIdx];
   ASSERT_GT(Floor.size(), 300u);
-  KernelConfig With, Without;
-  With.DoubleOutput = Without.DoubleOutput = true;
-  Without.Strips = false;
+  ConfigA.DoubleOutput = ConfigB.DoubleOutput = true;
   struct Case {
     const char *Shader;
     std::vector<std::string> Set;
@@ -200,7 +212,9 @@ TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
                {"texture", {"amplitude", "scale_x"}},
                {"shapes", {"b"}},
                {"shapes", {"n"}},
-               {"shapes", {"a"}}};
+               {"shapes", {"a"}},
+               {"phong", {"lx"}},
+               {"phong", {"specular"}}};
   for (const Case &C : Cases) {
     auto S = shader(C.Shader);
     ASSERT_TRUE(S);
@@ -212,11 +226,11 @@ TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
     }
     std::vector<double> U0 = makeUniforms(Geometry, Loaded),
                         U1 = makeUniforms(Geometry, Moved);
-    auto OrigA = compileOriginal(*S, With),
-         OrigB = compileOriginal(*S, Without);
+    auto OrigA = compileOriginal(*S, ConfigA),
+         OrigB = compileOriginal(*S, ConfigB);
     SpecializeOptions SA, SB;
-    SA.Kernel = With;
-    SB.Kernel = Without;
+    SA.Kernel = ConfigA;
+    SB.Kernel = ConfigB;
     auto SpA = specialize(*S, C.Set, SA), SpB = specialize(*S, C.Set, SB);
     ASSERT_TRUE(OrigA && OrigB && SpA && SpB);
     for (size_t N : {size_t(1), size_t(7), size_t(63), size_t(64), size_t(65),
@@ -236,6 +250,37 @@ TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
       ASSERT_TRUE((*SpB)->runReader(Span, U1, CB, B));
       EXPECT_TRUE(sameBits(A, B)) << "reader";
     }
+  }
+}
+
+TEST(PixelStripsTest, SameBitsWithAndWithoutStripsOnEverySpanLength) {
+  KernelConfig Without;
+  Without.Strips = false;
+  expectSameBits(KernelConfig(), Without);
+}
+
+/// The widest vectors the host has (0), and 256 bits; the same bits at
+/// both, and the loops vectorize at the width asked for.
+TEST(PixelStripsTest, SameBitsAtEveryVectorWidth) {
+  KernelConfig Narrow;
+  Narrow.VectorBits = 256;
+  expectSameBits(KernelConfig(), Narrow);
+}
+
+TEST(PixelStripsTest, KernelsVectorizeAtTheWidthAskedFor) {
+  auto E = JITEngine::get();
+  ASSERT_TRUE(bool(E));
+  if ((*E).widestVectorBits() < 512)
+    GTEST_SKIP() << "the host has no 512-bit vectors";
+  auto S = shader("phong");
+  ASSERT_TRUE(S);
+  for (unsigned Bits : {256u, 512u}) {
+    KernelOptions Opts;
+    Opts.VectorBits = Bits;
+    unsigned LaneLoops = 0;
+    unsigned Widest = 0;
+    EXPECT_EQ(vectorizedLoops(*S, Opts, LaneLoops, &Widest), 1u);
+    EXPECT_EQ(Widest, Bits / 64) << Bits << "-bit vectors";
   }
 }
 
