@@ -41,6 +41,7 @@
 #include "llvm/Support/TargetSelect.h"
 #include "llvm/Target/TargetMachine.h"
 #include "llvm/TargetParser/Host.h"
+#include "llvm/Transforms/IPO/GlobalDCE.h"
 
 #include <atomic>
 #include <cmath>
@@ -272,8 +273,12 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
   PTO.SLPVectorization = true;
   PassBuilder PB(TM->get(), PTO);
   AnalysisManagers AM(PB);
-  ModulePassManager MPM =
-      PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3);
+  ModulePassManager MPM;
+  // What no kernel here uses (the shade bodies, inlined into the kernels;
+  // another module's kernel) goes first: the pipeline's early function
+  // passes would otherwise simplify it before its own dead-code elimination.
+  MPM.addPass(GlobalDCEPass());
+  MPM.addPass(PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3));
   MPM.run(M, AM.MAM);
 }
 
@@ -324,6 +329,12 @@ JITEngine::compile(std::unique_ptr<Module> M, std::unique_ptr<LLVMContext> Ctx,
   std::vector<std::unique_ptr<LLVMContext>> Ctxs;
   std::vector<std::unique_ptr<Module>> Parts;
   if (Names.size() > 1) {
+    // The copies need only what the kernels use.
+    {
+      PassBuilder PB;
+      AnalysisManagers AM(PB);
+      GlobalDCEPass().run(*M, AM.MAM);
+    }
     SmallVector<char, 0> Bitcode;
     {
       raw_svector_ostream OS(Bitcode);

@@ -136,13 +136,14 @@ const std::map<std::string, std::pair<double, double>> PaperRange = {
     {"phong", {1.4, 7.4}}, {"texture", {1.0, 97.0}}};
 
 // Targets of the performance model (bench/README.md).
-constexpr double FloorTarget = 1.3;       // memory-bound reader / floor
-constexpr double SpecularFloorTarget = 3; // Texture specular / floor
-constexpr double LowestRatio = 0.97;      // 1.0 but for noise
-constexpr double LoaderTarget = 1.5;      // loader time / original time
-constexpr double ColdTargetMs = 50;       // fresh engine, no disk
-constexpr double WarmTargetMs = 0.1;      // second specialize, from memory
-constexpr double DiskTargetMs = 5;        // new engine, from disk
+constexpr double FloorTarget = 1.3;        // memory-bound reader / floor
+constexpr double SpecularFloorTarget = 3;  // Texture specular / floor
+constexpr double LowestRatio = 0.97;       // 1.0 but for noise
+constexpr double LoaderTarget = 1.5;       // loader time / original time
+constexpr double ColdTargetMs = 50;        // fresh engine, no disk
+constexpr double ColdTextureTargetMs = 80; // the same, one Texture parameter
+constexpr double WarmTargetMs = 0.1;       // second specialize, from memory
+constexpr double DiskTargetMs = 5;         // new engine, from disk
 
 constexpr size_t BandwidthBytes = size_t(256) << 20;
 
@@ -929,6 +930,25 @@ Json evaluateTargets(const Json &Results) {
                          "<= 16 ns", V, fmt("%.1f", V) + " ns", V <= 16.0));
     }
   Latency("cold_ms", "cold", ColdTargetMs);
+  // Every parameter's cold compile (the specialization block: one engine,
+  // no disk, each key compiled once), exact mode.
+  for (const Json &Sp : Results["specialization"]) {
+    double Goal =
+        Sp["shader"] == "texture" ? ColdTextureTargetMs : ColdTargetMs;
+    std::vector<double> V;
+    for (const Json &R : Sp["params"])
+      V.push_back(R["exact"]["total_ms"].get<double>());
+    Stats S = summarize(V);
+    unsigned Within =
+        std::count_if(V.begin(), V.end(), [&](double X) { return X <= Goal; });
+    T.push_back(target("cold specialization, each " +
+                           Sp["title"].get<std::string>() + " parameter",
+                       "<= " + fmt("%g", Goal) + " ms", S.Max,
+                       std::to_string(Within) + " of " +
+                           std::to_string(V.size()) + " (median " +
+                           ms(S.Median) + ", max " + ms(S.Max) + " ms)",
+                       Within == V.size()));
+  }
   Latency("warm_memory_ms", "warm from memory", WarmTargetMs);
   Latency("disk_ms", "from disk", DiskTargetMs);
   return T;
