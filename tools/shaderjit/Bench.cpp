@@ -39,6 +39,8 @@
 #include "shaderjit/Version.h"
 
 #include <nlohmann/json.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -232,6 +234,87 @@ void addFloors(Json &Resolutions, double BytesPerSecond) {
         }
 }
 
+/// One chunk of a traffic floor: reads [Begin, End) of every read plane
+/// and stores [Begin, End) of every output plane (plain stores, each value
+/// depending on what was read, so that nothing is elided and no store
+/// becomes a memset). Compiled for the vector widths the kernels may use,
+/// so that it is not slower than they are at moving the same bytes.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void
+moveTraffic(const uint8_t *const *Reads, const unsigned *ElemBytes,
+            size_t NumReads, float *const *Outs, size_t NumOuts, size_t Begin,
+            size_t End) {
+  uint64_t Acc = 0;
+  for (size_t P = 0; P < NumReads; ++P) {
+    // Whole words of the chunk's bytes, the rest bytewise.
+    const uint8_t *B = Reads[P] + Begin * ElemBytes[P];
+    size_t N = (End - Begin) * ElemBytes[P], Words = N / 8;
+    for (size_t W = 0; W < Words; ++W) {
+      uint64_t V;
+      std::memcpy(&V, B + 8 * W, 8);
+      Acc ^= V;
+    }
+    for (size_t K = 8 * Words; K < N; ++K)
+      Acc ^= B[K];
+  }
+  float C = float(Acc & 1) + 0.25f;
+  for (size_t P = 0; P < NumOuts; ++P)
+    for (size_t I = Begin; I < End; ++I)
+      Outs[P][I] = Outs[P][I] * 0.5f + C;
+}
+
+/// The reader's memory traffic without its arithmetic, as the kernels run
+/// it: chunks of 4096 pixels on TBB's pool, each reading the chunk's part
+/// of every cache plane and of as many four-byte G-buffer input planes as
+/// the reader reads, and storing the channels it writes. Timed beside the
+/// reader, it is the floor of that traffic on this machine at that moment.
+class TrafficFloor {
+public:
+  TrafficFloor(const SpecializationInfo &Info, const CacheBuffer &Cache,
+               const PixelSpan &Span)
+      : Pixels(Span.size()) {
+    for (unsigned K = 0; K < Info.Slots.size(); ++K) {
+      Reads.push_back(static_cast<const uint8_t *>(Cache.Pointers[K]));
+      ElemBytes.push_back(Info.Slots[K].ElemBytes);
+    }
+    const std::vector<float> *Inputs[] = {&Span.Depth,   &Span.NormalX,
+                                          &Span.NormalY, &Span.NormalZ,
+                                          &Span.S,       &Span.T};
+    for (unsigned K = 0; K < Info.ReaderInputBytes / 4 && K < 6; ++K) {
+      Reads.push_back(reinterpret_cast<const uint8_t *>(Inputs[K]->data()));
+      ElemBytes.push_back(4);
+    }
+    Planes.resize(Info.readerChannelCount());
+    for (std::vector<float> &O : Planes) {
+      O.assign(Pixels, 0.5f);
+      Outs.push_back(O.data());
+    }
+  }
+
+  void run() {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, Pixels, 4096),
+                      [&](const tbb::blocked_range<size_t> &R) {
+                        moveTraffic(Reads.data(), ElemBytes.data(),
+                                    Reads.size(), Outs.data(), Outs.size(),
+                                    R.begin(), R.end());
+                      });
+  }
+
+  /// Bytes one run moves (reads, and writes once).
+  double bytes() const {
+    double B = 4.0 * Outs.size() * Pixels;
+    for (unsigned E : ElemBytes)
+      B += double(E) * Pixels;
+    return B;
+  }
+
+private:
+  size_t Pixels;
+  std::vector<const uint8_t *> Reads;
+  std::vector<unsigned> ElemBytes;
+  std::vector<std::vector<float>> Planes;
+  std::vector<float *> Outs;
+};
+
 /// The slider position the reader shades at: three quarters along the
 /// parameter's range (a quarter of a unit above the value without one),
 /// rounded for an int parameter, and never the loaded value.
@@ -301,7 +384,10 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   // The reader follows the original (not the loader) so that it does not
   // find the cache freshly written in the CPU's caches; it updates the
   // loader's colour planes in place, as in a session.
-  std::vector<double> TOrig, TLoad, TRead;
+  // The traffic floor takes turns with the reader in coming first after
+  // the original.
+  TrafficFloor Floor(Info, Cache, Span);
+  std::vector<double> TOrig, TLoad, TRead, TFloor;
   for (int R = 0; R < Runs; ++R) {
     Stopwatch T0;
     Spec.runLoader(Span, U0, Cache, ReadOut);
@@ -309,9 +395,16 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
     T0.restart();
     Orig.run(Span, U1, OrigOut);
     TOrig.push_back(T0.milliseconds());
-    T0.restart();
-    Spec.runReader(Span, U1, Cache, ReadOut);
-    TRead.push_back(T0.milliseconds());
+    for (int K = 0; K < 2; ++K) {
+      T0.restart();
+      if ((R + K) % 2 == 0) {
+        Spec.runReader(Span, U1, Cache, ReadOut);
+        TRead.push_back(T0.milliseconds());
+      } else {
+        Floor.run();
+        TFloor.push_back(T0.milliseconds());
+      }
+    }
   }
   // The timed runs must have produced the same image.
   PlaneDifference Last = comparePlanes(OrigOut, ReadOut);
@@ -323,12 +416,16 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
     MaxUlp = D.MaxUlpError;
   }
 
-  Stats SO = summarize(TOrig), SL = summarize(TLoad), SR = summarize(TRead);
+  Stats SO = summarize(TOrig), SL = summarize(TLoad), SR = summarize(TRead),
+        SF = summarize(TFloor);
   Json J;
   J["original_ms"] = toJson(SO);
   J["loader_ms"] = toJson(SL);
   J["reader_ms"] = toJson(SR);
   J["ratio"] = SR.Median > 0 ? SO.Median / SR.Median : 0.0;
+  J["traffic_floor_ms"] = toJson(SF);
+  J["traffic_floor_gbs"] = SF.Median > 0 ? Floor.bytes() / SF.Median / 1e6 : 0;
+  J["reader_over_traffic_floor"] = SF.Median > 0 ? SR.Median / SF.Median : 0;
   J["loader_over_original"] = SO.Median > 0 ? SL.Median / SO.Median : 0.0;
   J["bytes_per_pixel"] = Info.BytesPerPixel;
   J["reader_input_bytes"] = Info.ReaderInputBytes;
@@ -981,7 +1078,12 @@ std::string markdown(const Json &Results) {
       << fmt("%.1f", B["all_threads_gbs"].get<double>()) << ";";
   O << " the reader's floor is pixels x (cache bytes + G-buffer input bytes "
        "+ 4 bytes per colour channel it writes) / the best of these, "
-    << fmt("%.1f", BW["floor_gbs"].get<double>()) << " GB/s.\n\n";
+    << fmt("%.1f", BW["floor_gbs"].get<double>())
+    << " GB/s. The traffic floor is those bytes moved without the reader's "
+       "arithmetic (the same planes read, the same channels stored, in the "
+       "kernels' chunks on the same threads), timed beside the reader in "
+       "the same rounds: the reader's time over its median, and the rate it "
+       "moved them at.\n\n";
 
   for (const Json &Res : Results["resolutions"]) {
     for (const Json &Sh : Res["shaders"]) {
@@ -993,10 +1095,12 @@ std::string markdown(const Json &Results) {
         << Sh["note"].get<std::string>() << "\n\n";
       O << "| Parameter | User Shader | Cache Loader | Cache Reader | Ratio |"
         << (IsTexture ? " Paper ratio |" : "")
-        << " B/px | Reader / floor (min) | Loader / user | Verified | Fast "
-           "reader | Fast ratio | Fast max error | Reassociated |\n"
+        << " B/px | Reader / floor (min) | Reader / traffic floor (GB/s) | "
+           "Loader / user | Verified | Fast reader | Fast ratio | Fast max "
+           "error | Reassociated |\n"
         << "| --- | ---: | ---: | ---: | ---: |" << (IsTexture ? " ---: |" : "")
-        << " ---: | ---: | ---: | :---: | ---: | ---: | ---: | ---: |\n";
+        << " ---: | ---: | ---: | ---: | :---: | ---: | ---: | ---: | ---: "
+           "|\n";
       for (const Json &R : Sh["rows"]) {
         const Json &E = R["exact"], &F = R["fast"];
         O << "| " << R["param"].get<std::string>() << " | "
@@ -1009,6 +1113,8 @@ std::string markdown(const Json &Results) {
           << (readerIsOriginal(E) ? " (reader = original)" : "") << " | "
           << ratio(E["reader_over_floor"].get<double>()) << " ("
           << ratio(E["reader_min_over_floor"].get<double>()) << ") | "
+          << ratio(E["reader_over_traffic_floor"].get<double>()) << " ("
+          << fmt("%.1f", E["traffic_floor_gbs"].get<double>()) << ") | "
           << ratio(E["loader_over_original"].get<double>()) << " | "
           << (E["verified"].get<bool>() ? "yes" : "**NO**") << " | "
           << ms(F["reader_ms"]["median"].get<double>()) << " | "

@@ -9,6 +9,8 @@ add_executable(shaderjit-tool
   Bench.cpp)
 set_target_properties(shaderjit-tool PROPERTIES OUTPUT_NAME shaderjit)
 target_link_libraries(shaderjit-tool PRIVATE shaderjit::shaderjit CLI11::CLI11)
+# shaderjit bench: the traffic floor runs on the kernels' thread pool.
+target_link_libraries(shaderjit-tool PRIVATE TBB::tbb)
 # shaderjit bench: JSON output, and where bench/plot.py lives.
 target_link_libraries(shaderjit-tool PRIVATE nlohmann_json::nlohmann_json)
 set_source_files_properties(Bench.cpp PROPERTIES COMPILE_DEFINITIONS
