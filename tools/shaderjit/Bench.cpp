@@ -154,9 +154,28 @@ struct Bandwidth {
   std::string When;
   Stats OneThreadSeconds, AllThreadsSeconds;
   double OneThreadGBs = 0, AllThreadsGBs = 0;
+  /// Reads alone, with plain loads (readStreams), every thread at once.
+  Stats ReadSeconds;
+  double ReadGBs = 0;
   unsigned Threads = 1;
   size_t Bytes = 0;
 };
+
+/// Reads N bytes as four streams at once (the quarters of the buffer), with
+/// plain loads: what a kernel's loads attain, without glibc's copy
+/// strategies (non-temporal stores, prefetching) that memcpy uses.
+__attribute__((target_clones("avx512f", "avx2", "default"))) uint64_t
+readStreams(const char *Data, size_t N) {
+  size_t Q = N / 32;
+  uint64_t A[4] = {0, 0, 0, 0};
+  for (size_t I = 0; I < Q; ++I)
+    for (size_t K = 0; K < 4; ++K) {
+      uint64_t V;
+      std::memcpy(&V, Data + 8 * (I + K * Q), 8);
+      A[K] ^= V;
+    }
+  return A[0] ^ A[1] ^ A[2] ^ A[3];
+}
 
 /// Copy bandwidth: memcpy of a Bytes-sized buffer into another, counted as
 /// 2 x Bytes of traffic (read + write), median of Reps copies after a
@@ -194,6 +213,23 @@ Bandwidth measureBandwidth(std::string When, size_t Bytes, int Reps) {
     if (R)
       All.push_back(S);
   }
+  // Reads alone, every thread reading its own source.
+  std::vector<double> Read;
+  std::vector<uint64_t> Sink(B.Threads);
+  for (int R = 0; R <= Reps; ++R) {
+    std::vector<std::thread> Pool;
+    Stopwatch T0;
+    for (unsigned T = 0; T < B.Threads; ++T)
+      Pool.emplace_back(
+          [&, T] { Sink[T] = readStreams(Src[T].data(), Bytes); });
+    for (std::thread &Th : Pool)
+      Th.join();
+    double S = T0.seconds();
+    if (R)
+      Read.push_back(S);
+  }
+  B.ReadSeconds = summarize(Read);
+  B.ReadGBs = double(Bytes) * B.Threads / B.ReadSeconds.Median / 1e9;
   B.OneThreadSeconds = summarize(One);
   B.AllThreadsSeconds = summarize(All);
   B.OneThreadGBs = 2.0 * Bytes / B.OneThreadSeconds.Median / 1e9;
@@ -206,7 +242,9 @@ Json toJson(const Bandwidth &B) {
               {"one_thread_s", toJson(B.OneThreadSeconds)},
               {"all_threads_s", toJson(B.AllThreadsSeconds)},
               {"one_thread_gbs", B.OneThreadGBs},
-              {"all_threads_gbs", B.AllThreadsGBs}};
+              {"all_threads_gbs", B.AllThreadsGBs},
+              {"read_s", toJson(B.ReadSeconds)},
+              {"read_gbs", B.ReadGBs}};
 }
 
 /// Fills each row's floor: pixels x (cache bytes + G-buffer input bytes +
@@ -237,29 +275,34 @@ void addFloors(Json &Resolutions, double BytesPerSecond) {
 /// One chunk of a traffic floor: reads [Begin, End) of every read plane
 /// and stores [Begin, End) of every output plane (plain stores, each value
 /// depending on what was read, so that nothing is elided and no store
-/// becomes a memset). Compiled for the vector widths the kernels may use,
-/// so that it is not slower than they are at moving the same bytes.
+/// becomes a memset), 64 pixels of every plane at a time, so that all
+/// planes stream at once as they do in a kernel. Compiled for the vector
+/// widths the kernels may use, so that it is not slower than they are at
+/// moving the same bytes.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void
 moveTraffic(const uint8_t *const *Reads, const unsigned *ElemBytes,
             size_t NumReads, float *const *Outs, size_t NumOuts, size_t Begin,
             size_t End) {
   uint64_t Acc = 0;
-  for (size_t P = 0; P < NumReads; ++P) {
-    // Whole words of the chunk's bytes, the rest bytewise.
-    const uint8_t *B = Reads[P] + Begin * ElemBytes[P];
-    size_t N = (End - Begin) * ElemBytes[P], Words = N / 8;
-    for (size_t W = 0; W < Words; ++W) {
-      uint64_t V;
-      std::memcpy(&V, B + 8 * W, 8);
-      Acc ^= V;
+  for (size_t B0 = Begin; B0 < End; B0 += 64) {
+    size_t B1 = std::min(End, B0 + 64);
+    for (size_t P = 0; P < NumReads; ++P) {
+      // Whole words of the block's bytes, the rest bytewise.
+      const uint8_t *B = Reads[P] + B0 * ElemBytes[P];
+      size_t N = (B1 - B0) * ElemBytes[P], Words = N / 8;
+      for (size_t W = 0; W < Words; ++W) {
+        uint64_t V;
+        std::memcpy(&V, B + 8 * W, 8);
+        Acc ^= V;
+      }
+      for (size_t K = 8 * Words; K < N; ++K)
+        Acc ^= B[K];
     }
-    for (size_t K = 8 * Words; K < N; ++K)
-      Acc ^= B[K];
+    float C = float(Acc & 1) + 0.25f;
+    for (size_t P = 0; P < NumOuts; ++P)
+      for (size_t I = B0; I < B1; ++I)
+        Outs[P][I] = Outs[P][I] * 0.5f + C;
   }
-  float C = float(Acc & 1) + 0.25f;
-  for (size_t P = 0; P < NumOuts; ++P)
-    for (size_t I = Begin; I < End; ++I)
-      Outs[P][I] = Outs[P][I] * 0.5f + C;
 }
 
 /// The reader's memory traffic without its arithmetic, as the kernels run
@@ -1079,7 +1122,15 @@ std::string markdown(const Json &Results) {
   O << " the reader's floor is pixels x (cache bytes + G-buffer input bytes "
        "+ 4 bytes per colour channel it writes) / the best of these, "
     << fmt("%.1f", BW["floor_gbs"].get<double>())
-    << " GB/s. The traffic floor is those bytes moved without the reader's "
+    << " GB/s. Reads alone with plain loads (the source buffer read as four "
+       "streams, on every thread at once), GB/s:";
+  for (const Json &B : BW["batches"])
+    O << " " << B["when"].get<std::string>() << " "
+      << fmt("%.1f", B["read_gbs"].get<double>()) << ";";
+  O << " memcpy attains more through its own strategies for large copies "
+       "(non-temporal stores, prefetching), which a kernel's plain loads and "
+       "stores do not have. The traffic floor is those bytes moved without "
+       "the reader's "
        "arithmetic (the same planes read, the same channels stored, in the "
        "kernels' chunks on the same threads), timed beside the reader in "
        "the same rounds: the reader's time over its median, and the rate it "
@@ -1473,8 +1524,9 @@ int runBench(const BenchOptions &O) {
     Bandwidths.push_back(
         measureBandwidth(When, BandwidthBytes, O.Quick ? 3 : 11));
     const Bandwidth &B = Bandwidths.back();
-    printf("%.1f GB/s on one thread, %.1f GB/s on %u threads\n", B.OneThreadGBs,
-           B.AllThreadsGBs, B.Threads);
+    printf("%.1f GB/s on one thread, %.1f GB/s on %u threads; reads alone "
+           "(plain loads) %.1f GB/s\n",
+           B.OneThreadGBs, B.AllThreadsGBs, B.Threads, B.ReadGBs);
   };
   MeasureBandwidth("start");
 
