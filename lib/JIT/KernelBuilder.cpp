@@ -129,6 +129,21 @@ void forwardPlanePointers(AllocaInst &Planes, Function &Loop,
   }
 }
 
+/// C's bits, with every NaN replaced by the quiet NaN of sign 0 and payload
+/// 0. Where NaNs of different signs or payloads meet in one operation, the
+/// result is the first operand's on x86, and LLVM may swap the operands of
+/// a commutative operation (IEEE leaves the choice open), so a NaN's bits
+/// can differ between an original and its reader; a canonical NaN in the
+/// image makes them the same. In integers, so that no floating-point fold
+/// can take the select for the identity.
+Value *canonicalNaN(IRBuilder<> &B, Value *C) {
+  Type *FTy = C->getType();
+  Type *ITy = B.getIntNTy(FTy->getPrimitiveSizeInBits());
+  Value *QNaN = B.CreateBitCast(ConstantFP::getQNaN(FTy), ITy);
+  return B.CreateSelect(B.CreateFCmpUNO(C, C), QNaN, B.CreateBitCast(C, ITy),
+                        "colour.bits");
+}
+
 } // namespace
 
 Function *buildKernel(Module &M, Function &Body, StringRef Name,
@@ -239,7 +254,8 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
       Value *C = B.CreateExtractValue(Colour, K);
       if (!Opts.DoubleOutput)
         C = B.CreateFPTrunc(C, F32);
-      B.CreateStore(C, B.CreateInBoundsGEP(OutTy, Out[K], Idx));
+      B.CreateStore(canonicalNaN(B, C),
+                    B.CreateInBoundsGEP(OutTy, Out[K], Idx));
     }
   }
   Value *Next = B.CreateAdd(Idx, ConstantInt::get(I64, 1), "idx.next",

@@ -17,6 +17,7 @@
 
 #include "gtest/gtest.h"
 
+#include <cstring>
 #include <random>
 
 using namespace shaderjit;
@@ -144,6 +145,60 @@ TEST(BitExactTest, RandomParameterSets) {
         Set.push_back(S->params()[Rng() % S->params().size()].Name);
       checkSet(*S, Set, Rng);
     }
+  }
+}
+
+/// NaNs of both signs meet in one sum (0/0 at run time is x86's negative
+/// default NaN, fabs of it the positive one); the first operand's NaN wins,
+/// and the optimizer may order the operands differently in the original
+/// and in the reader. Every NaN in the image is the canonical quiet NaN, so
+/// the two agree (the fuzzer found this: regressions/008).
+TEST(BitExactTest, NaNColoursAreTheCanonicalNaN) {
+  auto S = Shader::compileSource(R"(
+#pragma shaderjit param p default(0.5) range(0, 1)
+void Nans(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+          Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+          PImageStruct dib, double p) {
+  Vec z = VecNormalize(VecSub(eye_position, eye_position));
+  double sum = p + z.x * depth + fabs(z.y) + (double)i;
+  SetPixelColor(j, i, vec(z.x, fabs(z.y), sum), dib);
+}
+)",
+                                 "nans.c");
+  ASSERT_TRUE(S) << S.message();
+  auto G = renderGBuffer(defaultScene(), 64, 48);
+  ASSERT_TRUE(G) << G.message();
+  PixelSpan Span = gatherPixels(*G, 1);
+  ASSERT_GT(Span.size(), 0u);
+  for (bool Double : {false, true}) {
+    SpecializeOptions Opts;
+    Opts.Kernel.DoubleOutput = Double;
+    auto Orig = compileOriginal(**S, Opts.Kernel);
+    auto Spec = specialize(**S, {"p"}, Opts);
+    ASSERT_TRUE(Orig && Spec);
+    ColourPlanes Out;
+    ASSERT_TRUE((*Orig)->run(Span, makeUniforms(G->Objects[0], {0.25}), Out));
+    for (size_t I = 0; I < Span.size(); ++I) {
+      if (Double) {
+        for (const std::vector<double> *C : {&Out.R, &Out.G, &Out.B}) {
+          uint64_t Bits;
+          std::memcpy(&Bits, &(*C)[I], 8);
+          ASSERT_EQ(Bits, 0x7ff8000000000000u) << "pixel " << I;
+        }
+      } else {
+        for (const std::vector<float> *C : {&Out.Rf, &Out.Gf, &Out.Bf}) {
+          uint32_t Bits;
+          std::memcpy(&Bits, &(*C)[I], 4);
+          ASSERT_EQ(Bits, 0x7fc00000u) << "pixel " << I;
+        }
+      }
+    }
+    auto Check = checkSpecialization(**Spec, **Orig, Span, G->Objects[0],
+                                     {0.25}, {{0.75}, {0.5}});
+    ASSERT_TRUE(Check) << Check.message();
+    EXPECT_EQ(Check->Loader.Differing, 0u);
+    for (const PlaneDifference &D : Check->Readers)
+      EXPECT_EQ(D.Differing, 0u);
   }
 }
 
