@@ -15,6 +15,9 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
                           const CacheBuffer *Cache, ColourPlanes *Out,
                           bool DoubleOutput);
 
+/// Checks what a KernelConfig may hold (VectorBits 0, 128, 256 or 512).
+Status checkKernelConfig(const KernelConfig &Config, const std::string &Shader);
+
 /// The kernel builder's options for Config on this JIT's target
 /// (KernelConfig::VectorBits 0 resolved to the widest registers).
 KernelOptions kernelOptions(const KernelConfig &Config, const JITEngine &JIT);

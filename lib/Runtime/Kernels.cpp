@@ -137,6 +137,17 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
   return A;
 }
 
+Status checkKernelConfig(const KernelConfig &Config,
+                         const std::string &Shader) {
+  unsigned V = Config.VectorBits;
+  if (V != 0 && V != 128 && V != 256 && V != 512)
+    return Diagnostic::error(
+        Shader, "KernelConfig::VectorBits is " + std::to_string(V) +
+                    "; it must be 0 (the widest vectors the CPU has), 128, "
+                    "256 or 512");
+  return Ok{};
+}
+
 KernelOptions kernelOptions(const KernelConfig &Config, const JITEngine &JIT) {
   KernelOptions Opts;
   Opts.Mode = Config.Fast ? MathMode::Fast : MathMode::Exact;
@@ -162,6 +173,8 @@ compileOriginal(const Shader &S, const KernelConfig &Config) {
     return Result<std::shared_ptr<const OriginalKernel>>(
         Diagnostic::error(S.fileName(), toString(std::move(E))));
   };
+  if (Status C = checkKernelConfig(Config, S.fileName()); !C)
+    return C.diagnostics();
   Expected<JITEngine &> Engine = JITEngine::get();
   if (!Engine)
     return Fail(Engine.takeError());

@@ -182,6 +182,8 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   };
   if (Params.empty())
     return Fail("specialize on at least one control parameter");
+  if (Status C = checkKernelConfig(Options.Kernel, S.fileName()); !C)
+    return C.diagnostics();
   Stopwatch T0;
   Expected<JITEngine &> Engine = JITEngine::get();
   if (!Engine)

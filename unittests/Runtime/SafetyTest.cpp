@@ -128,4 +128,20 @@ TEST(SafetyTest, HugeCachesAreRefusedUpFront) {
   EXPECT_FALSE((*Sp)->runReader(Span, {1, 2, 3}, Small, Out));
 }
 
+TEST(SafetyTest, VectorWidthsOtherThanTheTargetsAreRefused) {
+  for (unsigned Bits : {1u, 100u, 1024u}) {
+    SpecializeOptions Opts;
+    Opts.Kernel.VectorBits = Bits;
+    auto Sp = specialize(*phong(), {"lx"}, Opts);
+    ASSERT_FALSE(Sp);
+    EXPECT_NE(Sp.message().find("VectorBits is " + std::to_string(Bits)),
+              std::string::npos)
+        << Sp.message();
+    EXPECT_FALSE(compileOriginal(*phong(), Opts.Kernel));
+  }
+  KernelConfig Narrow;
+  Narrow.VectorBits = 128;
+  EXPECT_TRUE(compileOriginal(*phong(), Narrow));
+}
+
 } // namespace
