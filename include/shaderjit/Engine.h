@@ -42,8 +42,9 @@ struct KernelConfig {
   bool Strips = true;
   /// The vector width the kernels' loops vectorize at, in bits: 0 for the
   /// widest registers the CPU has (512 with AVX-512, where LLVM would pick
-  /// 256), or a width to prefer, e.g. 256 to measure against it. Exact
-  /// either way (docs/runtime.md).
+  /// 256), or 128, 256 or 512 to prefer that width (256 to measure against
+  /// the default); other values are refused. Exact either way
+  /// (docs/runtime.md).
   unsigned VectorBits = 0;
 };
 
