@@ -319,11 +319,21 @@ public:
       Reads.push_back(static_cast<const uint8_t *>(Cache.Pointers[K]));
       ElemBytes.push_back(Info.Slots[K].ElemBytes);
     }
-    const std::vector<float> *Inputs[] = {&Span.Depth,   &Span.NormalX,
-                                          &Span.NormalY, &Span.NormalZ,
-                                          &Span.S,       &Span.T};
-    for (unsigned K = 0; K < Info.ReaderInputBytes / 4 && K < 6; ++K) {
-      Reads.push_back(reinterpret_cast<const uint8_t *>(Inputs[K]->data()));
+    // Every per-pixel input is a four-byte plane (the kernels read zeros
+    // for a plane the span leaves empty); the reader reads
+    // ReaderInputBytes / 4 of them.
+    const std::vector<float> *Floats[] = {
+        &Span.Depth, &Span.NormalX, &Span.NormalY, &Span.NormalZ, &Span.S,
+        &Span.T,     &Span.DsDx,    &Span.DsDy,    &Span.DtDx,    &Span.DtDy};
+    std::vector<const void *> Inputs = {Span.I.data(), Span.J.data()};
+    for (const std::vector<float> *F : Floats) {
+      if (F->size() < Pixels && Zeros.empty())
+        Zeros.assign(Pixels, 0.0f);
+      Inputs.push_back(F->size() < Pixels ? Zeros.data() : F->data());
+    }
+    for (unsigned K = 0; K < Info.ReaderInputBytes / 4 && K < Inputs.size();
+         ++K) {
+      Reads.push_back(static_cast<const uint8_t *>(Inputs[K]));
       ElemBytes.push_back(4);
     }
     Planes.resize(Info.readerChannelCount());
@@ -356,6 +366,7 @@ private:
   std::vector<unsigned> ElemBytes;
   std::vector<std::vector<float>> Planes;
   std::vector<float *> Outs;
+  std::vector<float> Zeros;
 };
 
 /// The slider position the reader shades at: three quarters along the
