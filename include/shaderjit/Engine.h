@@ -46,6 +46,13 @@ struct KernelConfig {
   /// the default); other values are refused. Exact either way
   /// (docs/runtime.md).
   unsigned VectorBits = 0;
+  /// How many vector iterations the kernels' loops interleave: 0 for the
+  /// kernel builder's choice (2 in originals and readers whose pixel work
+  /// is a long chain of arithmetic, such as an inlined pow; LLVM's own
+  /// elsewhere), 1 for LLVM's own choice everywhere, or 2 to 8 for that
+  /// count in every vectorized loop; other values are refused. Exact
+  /// either way (docs/runtime.md).
+  unsigned Interleave = 0;
 };
 
 /// Colour planes of a span, float or double per KernelConfig::DoubleOutput.

@@ -44,7 +44,17 @@ struct KernelOptions {
   bool Strips = true;
   /// The kernel's "prefer-vector-width" in bits; 0 leaves the target's.
   unsigned VectorBits = 0;
+  /// Vector iterations interleaved per vectorized loop: 0 for 2 in the
+  /// pixel loops of originals and readers with at least
+  /// HeavyLoopArithmetic floating-point operations per pixel and LLVM's
+  /// own choice in the others, 1 for LLVM's choice everywhere, N for N in
+  /// every pixel and lane loop.
+  unsigned Interleave = 0;
 };
+
+/// The floating-point operations per pixel from which a vectorized loop
+/// interleaves two vector iterations (KernelOptions::Interleave 0).
+constexpr unsigned HeavyLoopArithmetic = 32;
 
 /// Wraps Body, a function with the shade signature (ShadeABI.h) followed,
 /// for loaders and readers, by (ptr %Planes, i64 %Index), into a kernel

@@ -25,6 +25,8 @@
 /// 6. Around a shader loop whose control is the same for every pixel, the
 ///    pixel loop walks strips of pixels so that the work inside the loop
 ///    vectorizes too (PixelStrips.h).
+/// 7. A vectorized loop whose pixel work is a long chain of arithmetic
+///    interleaves two vector iterations (KernelOptions::Interleave).
 ///
 //===----------------------------------------------------------------------===//
 
@@ -35,6 +37,7 @@
 #include "llvm/Analysis/LoopInfo.h"
 #include "llvm/IR/Dominators.h"
 #include "llvm/IR/IRBuilder.h"
+#include "llvm/IR/IntrinsicInst.h"
 #include "llvm/IR/Module.h"
 #include "llvm/Transforms/Utils/BasicBlockUtils.h"
 #include "llvm/Transforms/Utils/Cloning.h"
@@ -142,6 +145,58 @@ Value *canonicalNaN(IRBuilder<> &B, Value *C) {
   Value *QNaN = B.CreateBitCast(ConstantFP::getQNaN(FTy), ITy);
   return B.CreateSelect(B.CreateFCmpUNO(C, C), QNaN, B.CreateBitCast(C, ITy),
                         "colour.bits");
+}
+
+/// The floating-point operations in L's blocks.
+unsigned arithmetic(const Loop &L) {
+  unsigned N = 0;
+  for (const BasicBlock *BB : L.blocks())
+    for (const Instruction &I : *BB)
+      N += I.getType()->isFPOrFPVectorTy() &&
+           (isa<BinaryOperator>(I) || isa<UnaryOperator>(I) ||
+            isa<IntrinsicInst>(I));
+  return N;
+}
+
+/// Step 7. One pixel's work in a shader that inlines pow is a chain of a
+/// few hundred dependent operations, longer than the processor's
+/// reordering window holds, so one vector iteration hardly overlaps the
+/// next; two interleaved iterations give it independent work. LLVM itself
+/// interleaves only small loops. The choice (Interleave 0) leaves LLVM's
+/// in memory-bound loops, in lane loops (at most StripWidth pixels, so
+/// little to overlap) and in loaders (run once per selection, where the
+/// larger code would cost more compile time than it saves).
+void setInterleaving(Function &F, KernelKind Kind, const PixelStrips &Strips,
+                     unsigned Interleave) {
+  if (Interleave == 1 || (!Interleave && Kind == KernelKind::Loader))
+    return;
+  DominatorTree DT(F);
+  LoopInfo LI(DT);
+  LLVMContext &Ctx = F.getContext();
+  for (Loop *L : LI.getLoopsInPreorder()) {
+    MDNode *ID = L->getLoopID();
+    // Only the pixel and lane loops, which foldTailWhenVectorized marked.
+    if (!L->isInnermost() || !ID ||
+        !findOptionMDForLoopID(ID, "llvm.loop.vectorize.predicate.enable"))
+      continue;
+    unsigned Count = Interleave;
+    if (!Count)
+      Count = !Strips.LaneLoops.contains(L->getHeader()) &&
+                      arithmetic(*L) >= HeavyLoopArithmetic
+                  ? 2
+                  : 1;
+    if (Count < 2)
+      continue;
+    SmallVector<Metadata *, 4> Ops = {nullptr};
+    Ops.append(ID->op_begin() + 1, ID->op_end());
+    Ops.push_back(
+        MDNode::get(Ctx, {MDString::get(Ctx, "llvm.loop.interleave.count"),
+                          ConstantAsMetadata::get(ConstantInt::get(
+                              Type::getInt32Ty(Ctx), Count))}));
+    MDNode *NewID = MDNode::getDistinct(Ctx, Ops);
+    NewID->replaceOperandWith(0, NewID);
+    L->setLoopID(NewID);
+  }
 }
 
 } // namespace
@@ -274,6 +329,7 @@ Function *buildKernel(Module &M, Function &Body, StringRef Name,
     if (Opts.Strips)
       stripMinePixelLoop(*Idx, *Latch, Strips);
     addIterationBudget(*Loop, Header, Strips, Iterations, StatusArg);
+    setInterleaving(*Loop, Kind, Strips, Opts.Interleave);
   }
 
   // The entry point: unpack KernelArgs.

@@ -183,7 +183,7 @@ std::string Engine::cacheKey(const Shader &S,
   std::vector<std::string> Sorted = Params;
   std::sort(Sorted.begin(), Sorted.end());
   Sorted.erase(std::unique(Sorted.begin(), Sorted.end()), Sorted.end());
-  std::string Key = "shaderjit-kernels-2|" + S.irHash() + "|";
+  std::string Key = "shaderjit-kernels-3|" + S.irHash() + "|";
   for (const std::string &N : Sorted)
     Key += N + ",";
   Key += Config.Fast ? "|fast" : "|exact";
@@ -192,6 +192,8 @@ std::string Engine::cacheKey(const Shader &S,
     Key += "|reassociate";
   if (!Config.Strips)
     Key += "|no-strips";
+  if (Config.Interleave)
+    Key += "|interleave-" + std::to_string(Config.Interleave);
   Key += "|llvm-" LLVM_VERSION_STRING "|";
   if (auto E = JITEngine::get())
     Key += "vector-" + std::to_string(kernelOptions(Config, *E).VectorBits) +

@@ -15,7 +15,8 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
                           const CacheBuffer *Cache, ColourPlanes *Out,
                           bool DoubleOutput);
 
-/// Checks what a KernelConfig may hold (VectorBits 0, 128, 256 or 512).
+/// Checks what a KernelConfig may hold (VectorBits 0, 128, 256 or 512;
+/// Interleave 0 to 8).
 Status checkKernelConfig(const KernelConfig &Config, const std::string &Shader);
 
 /// The kernel builder's options for Config on this JIT's target

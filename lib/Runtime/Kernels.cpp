@@ -145,6 +145,12 @@ Status checkKernelConfig(const KernelConfig &Config,
         Shader, "KernelConfig::VectorBits is " + std::to_string(V) +
                     "; it must be 0 (the widest vectors the CPU has), 128, "
                     "256 or 512");
+  if (Config.Interleave > 8)
+    return Diagnostic::error(
+        Shader, "KernelConfig::Interleave is " +
+                    std::to_string(Config.Interleave) +
+                    "; it must be 0 (the kernel builder's choice), 1 "
+                    "(LLVM's choice) or a count from 2 to 8");
   return Ok{};
 }
 
@@ -155,6 +161,7 @@ KernelOptions kernelOptions(const KernelConfig &Config, const JITEngine &JIT) {
   Opts.Strips = Config.Strips;
   Opts.VectorBits =
       Config.VectorBits ? Config.VectorBits : JIT.widestVectorBits();
+  Opts.Interleave = Config.Interleave;
   return Opts;
 }
 

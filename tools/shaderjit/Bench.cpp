@@ -392,13 +392,65 @@ struct BenchShader {
   /// Indexed by mode (0 exact, 1 fast, 2 exact with reassociation).
   std::shared_ptr<const OriginalKernel> Original[3];
   std::vector<std::shared_ptr<const Specialization>> Specs[3];
-  /// Exact, at 256-bit vectors, where the default is wider.
-  std::shared_ptr<const OriginalKernel> NarrowOriginal;
-  std::vector<std::shared_ptr<const Specialization>> NarrowSpecs;
+  /// Exact, compiled with each of Variants' configurations (no original
+  /// where the variant is skipped).
+  struct {
+    std::shared_ptr<const OriginalKernel> Original;
+    std::vector<std::shared_ptr<const Specialization>> Specs;
+  } Variants[2];
 };
 
 /// The vector width the narrow kernels of the vector-width table use.
 constexpr unsigned NarrowVectorBits = 256;
+
+/// A kernel configuration the bench compares the default against, kernel
+/// by kernel: the measurements behind two of KernelConfig's defaults.
+struct Variant {
+  std::string Key;     ///< In each shader's results.
+  std::string Section; ///< Its section in results.md.
+  std::string Intro;   ///< What the section compares.
+  std::string Target;  ///< Its same-bits target.
+  std::string Default; ///< The default's column.
+  std::string Other;   ///< The variant's column.
+  KernelConfig Config;
+  /// Why the variant is not measured on this machine; empty if it is.
+  std::string Skipped;
+};
+
+/// BenchShader::Variants' configurations.
+std::vector<Variant> variants() {
+  std::string Bits = std::to_string(kernelVectorBits(KernelConfig()));
+  std::string Narrow = std::to_string(NarrowVectorBits);
+  Variant Width;
+  Width.Key = "vector_width";
+  Width.Section = "Vector width";
+  Width.Intro = "The default, " + Bits +
+                "-bit vectors (the widest this CPU has), against " + Narrow +
+                "-bit vectors (KernelConfig::VectorBits).";
+  Width.Target = "Every kernel of the vector-width table: the same bits at "
+                 "both widths";
+  Width.Default = Bits + "-bit";
+  Width.Other = Narrow + "-bit";
+  Width.Config.VectorBits = NarrowVectorBits;
+  if (kernelVectorBits(KernelConfig()) <= NarrowVectorBits)
+    Width.Skipped =
+        "the kernels' vectors are not wider than " + Narrow + " bits";
+  Variant Interleave;
+  Interleave.Key = "interleave";
+  Interleave.Section = "Interleaving";
+  Interleave.Intro =
+      "The default, two vector iterations interleaved in the pixel loops of "
+      "originals and readers with a long chain of arithmetic per pixel, "
+      "against LLVM's own choice everywhere (KernelConfig::Interleave 1). "
+      "Kernels with little arithmetic compile the same both ways: their "
+      "rows show how much two timings of one kernel differ.";
+  Interleave.Target = "Every kernel of the interleaving table: the same bits "
+                      "interleaved or not";
+  Interleave.Default = "interleaved";
+  Interleave.Other = "LLVM's choice";
+  Interleave.Config.Interleave = 1;
+  return {Width, Interleave};
+}
 
 const char *ModeNames[2] = {"exact", "fast"};
 /// Exact math with KernelConfig::Reassociate: measured only where it
@@ -543,36 +595,38 @@ Result<Json> benchStrips(Engine &E, const BenchShader &BS,
               {"same_bits", comparePlanes(A, B).exact()}};
 }
 
-/// The exact original and every exact reader at the default vector width
-/// (the widest the CPU has) against NarrowVectorBits, timed interleaved:
-/// the measurement behind the default, and that the width changes no bit.
-/// Readers that are the original are left out (their row is the first).
-Json benchVectorWidth(const BenchShader &BS, const PixelSpan &Span,
-                      const ObjectGeometry &Geometry, int Runs) {
-  if (!BS.NarrowOriginal)
-    return Json{{"skipped", "the kernels' vectors are not wider than " +
-                                std::to_string(NarrowVectorBits) + " bits"}};
+/// The exact original and every exact reader compiled by default against
+/// the same compiled with variant V's configuration, timed interleaved:
+/// the measurement behind the default, and that the variant changes no
+/// bit. Readers that are the original are left out (their row is the
+/// first).
+Json benchVariant(const BenchShader &BS, size_t V, const PixelSpan &Span,
+                  const ObjectGeometry &Geometry, int Runs) {
+  const Variant &Va = variants()[V];
+  if (!Va.Skipped.empty())
+    return Json{{"skipped", Va.Skipped}};
+  const auto &Other = BS.Variants[V];
   Json Rows = Json::array();
   auto Row = [&](const std::string &Kernel, const std::pair<Stats, Stats> &T,
                  bool Same) {
     Rows.push_back(
         Json{{"kernel", Kernel},
              {"default_ms", toJson(T.first)},
-             {"narrow_ms", toJson(T.second)},
+             {"variant_ms", toJson(T.second)},
              {"speedup",
               T.first.Median > 0 ? T.second.Median / T.first.Median : 0.0},
              {"same_bits", Same}});
   };
   std::vector<double> U0 = makeUniforms(Geometry, BS.Values);
   ColourPlanes A, B;
-  const OriginalKernel &Wide = *BS.Original[0], &Narrow = *BS.NarrowOriginal;
-  Wide.run(Span, U0, A);
-  Narrow.run(Span, U0, B);
-  auto T = timeInterleaved([&] { Wide.run(Span, U0, A); },
-                           [&] { Narrow.run(Span, U0, B); }, Runs);
+  const OriginalKernel &Default = *BS.Original[0], &Varied = *Other.Original;
+  Default.run(Span, U0, A);
+  Varied.run(Span, U0, B);
+  auto T = timeInterleaved([&] { Default.run(Span, U0, A); },
+                           [&] { Varied.run(Span, U0, B); }, Runs);
   Row("user shader", T, comparePlanes(A, B).exact());
   for (size_t K = 0; K < BS.Program->params().size(); ++K) {
-    const Specialization &SW = *BS.Specs[0][K], &SN = *BS.NarrowSpecs[K];
+    const Specialization &SW = *BS.Specs[0][K], &SN = *Other.Specs[K];
     if (SW.info().Unspecialized || SW.info().ReaderIsOriginal)
       continue;
     std::vector<double> Moved = BS.Values;
@@ -587,8 +641,8 @@ Json benchVectorWidth(const BenchShader &BS, const PixelSpan &Span,
     Row("reader, " + BS.Program->params()[K].Name, TR,
         comparePlanes(A, B).exact());
   }
-  return Json{{"default_bits", kernelVectorBits(KernelConfig())},
-              {"narrow_bits", NarrowVectorBits},
+  return Json{{"default", Va.Default},
+              {"variant", Va.Other},
               {"rows", std::move(Rows)}};
 }
 
@@ -609,10 +663,11 @@ void printRow(const std::string &Shader, const std::string &Param,
   fflush(stdout);
 }
 
-/// The vector-width comparison of one shader, in one line.
-void printVectorWidth(const std::string &Shader, const Json &VW) {
+/// One variant comparison of one shader, in one line.
+void printVariant(const std::string &Shader, const Variant &Va,
+                  const Json &VW) {
   if (VW.contains("skipped")) {
-    printf("  %-8s vector width: %s\n", Shader.c_str(),
+    printf("  %-8s %s: %s\n", Shader.c_str(), Va.Key.c_str(),
            VW["skipped"].get<std::string>().c_str());
     return;
   }
@@ -624,8 +679,8 @@ void printVectorWidth(const std::string &Shader, const Json &VW) {
       Readers.push_back(R["speedup"].get<double>());
   }
   std::sort(Readers.begin(), Readers.end());
-  printf("  %-8s %u-bit vectors against %u: user shader %sx", Shader.c_str(),
-         VW["default_bits"].get<unsigned>(), VW["narrow_bits"].get<unsigned>(),
+  printf("  %-8s %s against %s: user shader %sx", Shader.c_str(),
+         Va.Default.c_str(), Va.Other.c_str(),
          ratio(VW["rows"][0]["speedup"].get<double>()).c_str());
   if (!Readers.empty())
     printf(", readers %s-%sx", ratio(Readers.front()).c_str(),
@@ -1041,21 +1096,21 @@ Json evaluateTargets(const Json &Results) {
                        "same bits", Same ? 1 : 0, Same ? "same" : "differ",
                        Same));
   }
-  // The vector width changes no bit, at any size.
-  unsigned Kernels = 0, Differ = 0;
-  for (const Json &Res : Results["resolutions"])
-    for (const Json &Sh : Res["shaders"])
-      for (const Json &R : Sh["vector_width"].value("rows", Json::array())) {
-        ++Kernels;
-        Differ += !R["same_bits"].get<bool>();
-      }
-  if (Kernels)
-    T.push_back(target("Every kernel of the vector-width table: the same bits "
-                       "at both widths",
-                       "same bits", Differ,
-                       std::to_string(Kernels - Differ) + " of " +
-                           std::to_string(Kernels) + " the same",
-                       Differ == 0));
+  // Neither variant changes a bit, at any size.
+  for (const Variant &Va : variants()) {
+    unsigned Kernels = 0, Differ = 0;
+    for (const Json &Res : Results["resolutions"])
+      for (const Json &Sh : Res["shaders"])
+        for (const Json &R : Sh[Va.Key].value("rows", Json::array())) {
+          ++Kernels;
+          Differ += !R["same_bits"].get<bool>();
+        }
+    if (Kernels)
+      T.push_back(target(Va.Target, "same bits", Differ,
+                         std::to_string(Kernels - Differ) + " of " +
+                             std::to_string(Kernels) + " the same",
+                         Differ == 0));
+  }
 
   const Json &FS = Results["fullscreen"];
   std::string FSize = std::to_string(FS["width"].get<int>()) + "x" +
@@ -1237,48 +1292,40 @@ std::string markdown(const Json &Results) {
     }
   O << "\n";
 
-  O << "## Vector width\n\n";
-  bool Skipped = false;
-  for (const Json &Res : Results["resolutions"])
-    for (const Json &Sh : Res["shaders"])
-      Skipped |= Sh["vector_width"].contains("skipped");
-  if (Skipped) {
-    O << "Not measured: "
-      << Results["resolutions"][0]["shaders"][0]["vector_width"]["skipped"]
-             .get<std::string>()
-      << ".\n\n";
-  } else {
-    const Json &VW0 = Results["resolutions"][0]["shaders"][0]["vector_width"];
-    unsigned Bits = VW0["default_bits"], Narrow = VW0["narrow_bits"];
+  for (const Variant &Va : variants()) {
+    O << "## " << Va.Section << "\n\n";
+    const Json &First = Results["resolutions"][0]["shaders"][0][Va.Key];
+    if (First.contains("skipped")) {
+      O << "Not measured: " << First["skipped"].get<std::string>() << ".\n\n";
+      continue;
+    }
     std::vector<double> All;
     for (const Json &Res : Results["resolutions"])
       for (const Json &Sh : Res["shaders"])
-        for (const Json &R : Sh["vector_width"]["rows"])
+        for (const Json &R : Sh[Va.Key]["rows"])
           All.push_back(R["speedup"].get<double>());
     std::sort(All.begin(), All.end());
     unsigned Faster =
         std::count_if(All.begin(), All.end(), [](double V) { return V > 1.0; });
-    O << "Every exact kernel of the tables above that is not the original "
-         "(and the original), compiled at "
-      << Bits << "-bit vectors (the default: the widest this CPU has) and at "
-      << Narrow
-      << "-bit vectors (KernelConfig::VectorBits), timed interleaved in the "
-         "same run. The speedup is the "
-      << Narrow << "-bit time over the " << Bits << "-bit one; above 1, the "
-      << "default is faster. Over all " << All.size() << " rows: median "
-      << ratio(All[All.size() / 2]) << "x, " << ratio(All.front()) << "x to "
-      << ratio(All.back()) << "x, faster in " << Faster << ".\n\n"
-      << "| Size | Shader | Kernel | " << Bits << "-bit | " << Narrow
-      << "-bit | Speedup | Same bits |\n"
+    O << Va.Intro << " Every exact kernel of the tables above that is not "
+      << "the original (and the original), compiled both ways and timed "
+         "interleaved in the same run. The speedup is the "
+      << Va.Other << " time over the " << Va.Default
+      << " one; above 1, the default is faster. Over all " << All.size()
+      << " rows: median " << ratio(All[All.size() / 2]) << "x, "
+      << ratio(All.front()) << "x to " << ratio(All.back()) << "x, faster in "
+      << Faster << ".\n\n"
+      << "| Size | Shader | Kernel | " << Va.Default << " | " << Va.Other
+      << " | Speedup | Same bits |\n"
          "| --- | --- | --- | ---: | ---: | ---: | :---: |\n";
     for (const Json &Res : Results["resolutions"])
       for (const Json &Sh : Res["shaders"])
-        for (const Json &R : Sh["vector_width"]["rows"])
+        for (const Json &R : Sh[Va.Key]["rows"])
           O << "| " << Res["width"].get<int>() << "x"
             << Res["height"].get<int>() << " | "
             << Sh["title"].get<std::string>() << " | "
             << R["kernel"].get<std::string>() << " | "
-            << msStats(R["default_ms"]) << " | " << msStats(R["narrow_ms"])
+            << msStats(R["default_ms"]) << " | " << msStats(R["variant_ms"])
             << " | " << ratio(R["speedup"].get<double>()) << "x | "
             << (R["same_bits"].get<bool>() ? "yes" : "**NO**") << " |\n";
     O << "\n";
@@ -1549,6 +1596,7 @@ int runBench(const BenchOptions &O) {
   EngineOptions NoDisk;
   NoDisk.DiskCache = false;
   Engine E(NoDisk);
+  const std::vector<Variant> Variants = variants();
   Json Specialization = Json::array();
   for (BenchShader &BS : Shaders) {
     Json Sp;
@@ -1587,21 +1635,21 @@ int runBench(const BenchOptions &O) {
     }
     Sp["params"] = std::move(Rows);
     Specialization.push_back(std::move(Sp));
-    // The vector-width table's narrow kernels (not in the latency rows).
-    if (kernelVectorBits(KernelConfig()) > NarrowVectorBits) {
-      KernelConfig Narrow;
-      Narrow.VectorBits = NarrowVectorBits;
-      auto Orig = E.original(*BS.Program, Narrow);
+    // The variant tables' kernels (not in the latency rows).
+    for (size_t V = 0; V < Variants.size(); ++V) {
+      if (!Variants[V].Skipped.empty())
+        continue;
+      auto Orig = E.original(*BS.Program, Variants[V].Config);
       if (!Orig)
         return fail(Orig.diagnostics());
-      BS.NarrowOriginal = *Orig;
+      BS.Variants[V].Original = *Orig;
       SpecializeOptions SO;
-      SO.Kernel = Narrow;
+      SO.Kernel = Variants[V].Config;
       for (const ParamInfo &P : BS.Program->params()) {
         auto Spec = E.specialize(*BS.Program, {P.Name}, SO);
         if (!Spec)
           return fail(Spec.diagnostics());
-        BS.NarrowSpecs.push_back(*Spec);
+        BS.Variants[V].Specs.push_back(*Spec);
       }
     }
   }
@@ -1663,8 +1711,10 @@ int runBench(const BenchOptions &O) {
              ratio((*Strips)["speedup"]).c_str(),
              (*Strips)["same_bits"].get<bool>() ? "same bits" : "BITS DIFFER");
       Sh["strips"] = std::move(*Strips);
-      Sh["vector_width"] = benchVectorWidth(BS, Span, Geometry, O.Runs);
-      printVectorWidth(BS.Name, Sh["vector_width"]);
+      for (size_t V = 0; V < Variants.size(); ++V) {
+        Sh[Variants[V].Key] = benchVariant(BS, V, Span, Geometry, O.Runs);
+        printVariant(BS.Name, Variants[V], Sh[Variants[V].Key]);
+      }
       ShaderResults.push_back(std::move(Sh));
     }
     Res["shaders"] = std::move(ShaderResults);

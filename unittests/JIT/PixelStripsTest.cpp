@@ -4,7 +4,8 @@
 /// lit test): Texture's kernels and a shader with every shape the rewrite
 /// handles walk strips and vectorize inside them, and every kernel gives
 /// the same bits with and without strips, and at 256- and 512-bit vectors
-/// (KernelConfig::VectorBits), on spans of every length around the strip
+/// (KernelConfig::VectorBits), and interleaved or not
+/// (KernelConfig::Interleave), on spans of every length around the strip
 /// width and the vector widths.
 ///
 //===----------------------------------------------------------------------===//
@@ -17,12 +18,15 @@
 #include "shaderjit/Scene.h"
 #include "shaderjit/Shader.h"
 
+#include "llvm/Analysis/LoopInfo.h"
 #include "llvm/IR/InstIterator.h"
+#include "llvm/IR/IntrinsicInst.h"
 #include "llvm/IR/LLVMContext.h"
 #include "llvm/IR/Module.h"
 
 #include "gtest/gtest.h"
 
+#include <algorithm>
 #include <cstring>
 
 using namespace llvm;
@@ -85,10 +89,11 @@ std::shared_ptr<const Shader> shader(const std::string &Name) {
 
 /// Builds and optimizes the original kernel with Opts; LaneLoops counts the
 /// lane loops before optimization, Widest (if given) the most doubles in
-/// one vector after it, and the result is the number of loops the loop
-/// vectorizer vectorized.
+/// one vector after it, Stores (if given) the masked stores after it, and
+/// the result is the number of loops the loop vectorizer vectorized.
 unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
-                         unsigned &LaneLoops, unsigned *Widest = nullptr) {
+                         unsigned &LaneLoops, unsigned *Widest = nullptr,
+                         unsigned *Stores = nullptr) {
   LLVMContext Ctx;
   auto M = loadShaderModule(S, Ctx);
   EXPECT_TRUE(bool(M));
@@ -106,6 +111,9 @@ unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
   E->optimize(**M, MathMode::Exact);
   unsigned N = 0;
   for (Instruction &I : instructions(*(*M)->getFunction("k"))) {
+    if (auto *Call = dyn_cast<IntrinsicInst>(&I);
+        Stores && Call && Call->getIntrinsicID() == Intrinsic::masked_store)
+      ++*Stores;
     if (auto *VT = dyn_cast<FixedVectorType>(I.getType()))
       if (Widest && VT->getElementType()->isDoubleTy())
         *Widest = std::max(*Widest, unsigned(VT->getNumElements()));
@@ -116,6 +124,33 @@ unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
             N += Name->getString() == "llvm.loop.isvectorized";
   }
   return N;
+}
+
+/// The interleave count that each loop of S's original kernel marked for
+/// the vectorizer (the pixel loop, or the strip loop and the lane loops)
+/// asks for, 1 where it leaves LLVM's choice, in block order, before
+/// optimization.
+std::vector<unsigned> interleaveCounts(const Shader &S,
+                                       const KernelOptions &Opts) {
+  LLVMContext Ctx;
+  auto M = loadShaderModule(S, Ctx);
+  EXPECT_TRUE(bool(M));
+  if (!M)
+    return {};
+  buildKernel(**M, *(*M)->getFunction(shadeabi::ShadeFunction), "k",
+              KernelKind::Original, 0, Opts);
+  std::vector<unsigned> Counts;
+  for (BasicBlock &BB : *(*M)->getFunction("k.loop")) {
+    MDNode *ID = BB.getTerminator()->getMetadata(LLVMContext::MD_loop);
+    if (!ID ||
+        !findOptionMDForLoopID(ID, "llvm.loop.vectorize.predicate.enable"))
+      continue;
+    unsigned N = 1;
+    if (MDNode *C = findOptionMDForLoopID(ID, "llvm.loop.interleave.count"))
+      N = mdconst::extract<ConstantInt>(C->getOperand(1))->getZExtValue();
+    Counts.push_back(N);
+  }
+  return Counts;
 }
 
 KernelOptions withStrips(bool Strips) {
@@ -135,6 +170,46 @@ TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
     EXPECT_GE(With, 3u) << Name;
     EXPECT_EQ(Without, 0u) << Name;
   }
+}
+
+/// Phong's pixel work (pow inlined) is a long chain of arithmetic: its
+/// pixel loop interleaves two vector iterations, which shows after
+/// optimization as two masked stores per colour channel. A shader with
+/// little arithmetic, and the lane loops of strips, keep LLVM's choice
+/// unless a count is asked for.
+TEST(PixelStripsTest, PixelLoopsWithLongArithmeticInterleaveTwoIterations) {
+  auto Phong = shader("phong"), Texture = shader("texture");
+  auto Light = Shader::compileSource(R"(
+#pragma shaderjit param a default(0.5) range(0, 1)
+void Light(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+           Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+           PImageStruct dib, double a) {
+  SetPixelColor(j, i, vec(a * depth, a, surface_normal.x), dib);
+}
+)",
+                                     "light.c");
+  ASSERT_TRUE(Phong && Texture && Light) << Light.message();
+  KernelOptions Default, LLVMChoice, Three;
+  LLVMChoice.Interleave = 1;
+  Three.Interleave = 3;
+  EXPECT_EQ(interleaveCounts(*Phong, Default), std::vector<unsigned>{2});
+  EXPECT_EQ(interleaveCounts(*Phong, LLVMChoice), std::vector<unsigned>{1});
+  EXPECT_EQ(interleaveCounts(**Light, Default), std::vector<unsigned>{1});
+  EXPECT_EQ(interleaveCounts(**Light, Three), std::vector<unsigned>{3});
+
+  // Texture: the strip loop is not innermost; its lane loops take a count
+  // only when asked.
+  std::vector<unsigned> Lanes = interleaveCounts(*Texture, Default),
+                        Asked = interleaveCounts(*Texture, Three);
+  ASSERT_GE(Lanes.size(), 4u);
+  EXPECT_EQ(std::count(Lanes.begin(), Lanes.end(), 1u), long(Lanes.size()));
+  EXPECT_EQ(std::count(Asked.begin(), Asked.end(), 3u), long(Asked.size()) - 1);
+
+  unsigned LaneLoops = 0, Two = 0, One = 0;
+  EXPECT_EQ(vectorizedLoops(*Phong, Default, LaneLoops, nullptr, &Two), 1u);
+  EXPECT_EQ(vectorizedLoops(*Phong, LLVMChoice, LaneLoops, nullptr, &One), 1u);
+  EXPECT_EQ(One, 3u);
+  EXPECT_EQ(Two, 6u);
 }
 
 TEST(PixelStripsTest, LoopsThatVaryPerPixelKeepThePixelLoop) {
@@ -265,6 +340,17 @@ TEST(PixelStripsTest, SameBitsAtEveryVectorWidth) {
   KernelConfig Narrow;
   Narrow.VectorBits = 256;
   expectSameBits(KernelConfig(), Narrow);
+}
+
+/// Interleaved as the kernel builder chooses, as LLVM chooses, and three
+/// iterations in every loop (lane loops and loaders included): the same
+/// bits.
+TEST(PixelStripsTest, SameBitsWhateverTheInterleaving) {
+  KernelConfig LLVMChoice, Three;
+  LLVMChoice.Interleave = 1;
+  Three.Interleave = 3;
+  expectSameBits(KernelConfig(), LLVMChoice);
+  expectSameBits(LLVMChoice, Three);
 }
 
 TEST(PixelStripsTest, KernelsVectorizeAtTheWidthAskedFor) {

@@ -50,6 +50,9 @@ TEST(EngineTest, KeyIsOrderInsensitiveAndNamesEverything) {
   KernelConfig Fast;
   Fast.Fast = true;
   EXPECT_NE(K1, Engine::cacheKey(*S, {"kd", "ks"}, Fast));
+  KernelConfig LLVMInterleave;
+  LLVMInterleave.Interleave = 1;
+  EXPECT_NE(K1, Engine::cacheKey(*S, {"kd", "ks"}, LLVMInterleave));
   EXPECT_NE(K1.find(S->irHash()), std::string::npos);
   EXPECT_NE(K1.find("llvm-19"), std::string::npos);
 }

@@ -144,4 +144,20 @@ TEST(SafetyTest, VectorWidthsOtherThanTheTargetsAreRefused) {
   EXPECT_TRUE(compileOriginal(*phong(), Narrow));
 }
 
+TEST(SafetyTest, InterleaveCountsPastEightAreRefused) {
+  for (unsigned Count : {9u, 64u}) {
+    SpecializeOptions Opts;
+    Opts.Kernel.Interleave = Count;
+    auto Sp = specialize(*phong(), {"lx"}, Opts);
+    ASSERT_FALSE(Sp);
+    EXPECT_NE(Sp.message().find("Interleave is " + std::to_string(Count)),
+              std::string::npos)
+        << Sp.message();
+    EXPECT_FALSE(compileOriginal(*phong(), Opts.Kernel));
+  }
+  KernelConfig Eight;
+  Eight.Interleave = 8;
+  EXPECT_TRUE(compileOriginal(*phong(), Eight));
+}
+
 } // namespace
