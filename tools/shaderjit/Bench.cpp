@@ -596,13 +596,14 @@ Result<Json> benchStrips(Engine &E, const BenchShader &BS,
 }
 
 /// The exact original and every exact reader compiled by default against
-/// the same compiled with variant V's configuration, timed interleaved:
+/// the same compiled with variant Va's configuration (BS.Variants[V]),
+/// timed interleaved:
 /// the measurement behind the default, and that the variant changes no
 /// bit. Readers that are the original are left out (their row is the
 /// first).
-Json benchVariant(const BenchShader &BS, size_t V, const PixelSpan &Span,
-                  const ObjectGeometry &Geometry, int Runs) {
-  const Variant &Va = variants()[V];
+Json benchVariant(const BenchShader &BS, const Variant &Va, size_t V,
+                  const PixelSpan &Span, const ObjectGeometry &Geometry,
+                  int Runs) {
   if (!Va.Skipped.empty())
     return Json{{"skipped", Va.Skipped}};
   const auto &Other = BS.Variants[V];
@@ -1712,7 +1713,8 @@ int runBench(const BenchOptions &O) {
              (*Strips)["same_bits"].get<bool>() ? "same bits" : "BITS DIFFER");
       Sh["strips"] = std::move(*Strips);
       for (size_t V = 0; V < Variants.size(); ++V) {
-        Sh[Variants[V].Key] = benchVariant(BS, V, Span, Geometry, O.Runs);
+        Sh[Variants[V].Key] =
+            benchVariant(BS, Variants[V], V, Span, Geometry, O.Runs);
         printVariant(BS.Name, Variants[V], Sh[Variants[V].Key]);
       }
       ShaderResults.push_back(std::move(Sh));
