@@ -148,7 +148,7 @@ Value *canonicalNaN(IRBuilder<> &B, Value *C) {
 }
 
 /// The floating-point operations in L's blocks.
-unsigned arithmetic(const Loop &L) {
+unsigned countArithmetic(const Loop &L) {
   unsigned N = 0;
   for (const BasicBlock *BB : L.blocks())
     for (const Instruction &I : *BB)
@@ -182,7 +182,7 @@ void setInterleaving(Function &F, KernelKind Kind, const PixelStrips &Strips,
     unsigned Count = Interleave;
     if (!Count)
       Count = !Strips.LaneLoops.contains(L->getHeader()) &&
-                      arithmetic(*L) >= HeavyLoopArithmetic
+                      countArithmetic(*L) >= HeavyLoopArithmetic
                   ? 2
                   : 1;
     if (Count < 2)
