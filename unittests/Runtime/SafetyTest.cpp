@@ -128,36 +128,33 @@ TEST(SafetyTest, HugeCachesAreRefusedUpFront) {
   EXPECT_FALSE((*Sp)->runReader(Span, {1, 2, 3}, Small, Out));
 }
 
-TEST(SafetyTest, VectorWidthsOtherThanTheTargetsAreRefused) {
-  for (unsigned Bits : {1u, 100u, 1024u}) {
-    SpecializeOptions Opts;
-    Opts.Kernel.VectorBits = Bits;
-    auto Sp = specialize(*phong(), {"lx"}, Opts);
-    ASSERT_FALSE(Sp);
-    EXPECT_NE(Sp.message().find("VectorBits is " + std::to_string(Bits)),
-              std::string::npos)
-        << Sp.message();
-    EXPECT_FALSE(compileOriginal(*phong(), Opts.Kernel));
-  }
-  KernelConfig Narrow;
-  Narrow.VectorBits = 128;
-  EXPECT_TRUE(compileOriginal(*phong(), Narrow));
+/// Config is refused by specialize and compileOriginal, with a message
+/// that contains Mention.
+void expectRefused(const KernelConfig &Config, const std::string &Mention) {
+  SpecializeOptions Opts;
+  Opts.Kernel = Config;
+  auto Sp = specialize(*phong(), {"lx"}, Opts);
+  ASSERT_FALSE(Sp);
+  EXPECT_NE(Sp.message().find(Mention), std::string::npos) << Sp.message();
+  EXPECT_FALSE(compileOriginal(*phong(), Config));
 }
 
-TEST(SafetyTest, InterleaveCountsPastEightAreRefused) {
-  for (unsigned Count : {9u, 64u}) {
-    SpecializeOptions Opts;
-    Opts.Kernel.Interleave = Count;
-    auto Sp = specialize(*phong(), {"lx"}, Opts);
-    ASSERT_FALSE(Sp);
-    EXPECT_NE(Sp.message().find("Interleave is " + std::to_string(Count)),
-              std::string::npos)
-        << Sp.message();
-    EXPECT_FALSE(compileOriginal(*phong(), Opts.Kernel));
+/// Vector widths other than the targets' and interleave counts past 8.
+TEST(SafetyTest, KernelConfigValuesOutOfRangeAreRefused) {
+  for (unsigned Bits : {1u, 100u, 1024u}) {
+    KernelConfig Config;
+    Config.VectorBits = Bits;
+    expectRefused(Config, "VectorBits is " + std::to_string(Bits));
   }
-  KernelConfig Eight;
-  Eight.Interleave = 8;
-  EXPECT_TRUE(compileOriginal(*phong(), Eight));
+  for (unsigned Count : {9u, 64u}) {
+    KernelConfig Config;
+    Config.Interleave = Count;
+    expectRefused(Config, "Interleave is " + std::to_string(Count));
+  }
+  KernelConfig Edges;
+  Edges.VectorBits = 128;
+  Edges.Interleave = 8;
+  EXPECT_TRUE(compileOriginal(*phong(), Edges));
 }
 
 } // namespace
