@@ -392,12 +392,13 @@ struct BenchShader {
   /// Indexed by mode (0 exact, 1 fast, 2 exact with reassociation).
   std::shared_ptr<const OriginalKernel> Original[3];
   std::vector<std::shared_ptr<const Specialization>> Specs[3];
-  /// Exact, compiled with each of Variants' configurations (no original
-  /// where the variant is skipped).
-  struct {
+  /// Exact, compiled with each variant's configuration, in variants()'
+  /// order (no original where the variant is skipped).
+  struct VariantKernels {
     std::shared_ptr<const OriginalKernel> Original;
     std::vector<std::shared_ptr<const Specialization>> Specs;
-  } Variants[2];
+  };
+  std::vector<VariantKernels> Variants;
 };
 
 /// The vector width the narrow kernels of the vector-width table use.
@@ -596,17 +597,16 @@ Result<Json> benchStrips(Engine &E, const BenchShader &BS,
 }
 
 /// The exact original and every exact reader compiled by default against
-/// the same compiled with variant Va's configuration (BS.Variants[V]),
-/// timed interleaved:
+/// the same compiled with Va's configuration (Other), timed interleaved:
 /// the measurement behind the default, and that the variant changes no
 /// bit. Readers that are the original are left out (their row is the
 /// first).
-Json benchVariant(const BenchShader &BS, const Variant &Va, size_t V,
+Json benchVariant(const BenchShader &BS, const Variant &Va,
+                  const BenchShader::VariantKernels &Other,
                   const PixelSpan &Span, const ObjectGeometry &Geometry,
                   int Runs) {
   if (!Va.Skipped.empty())
     return Json{{"skipped", Va.Skipped}};
-  const auto &Other = BS.Variants[V];
   Json Rows = Json::array();
   auto Row = [&](const std::string &Kernel, const std::pair<Stats, Stats> &T,
                  bool Same) {
@@ -1637,6 +1637,7 @@ int runBench(const BenchOptions &O) {
     Sp["params"] = std::move(Rows);
     Specialization.push_back(std::move(Sp));
     // The variant tables' kernels (not in the latency rows).
+    BS.Variants.resize(Variants.size());
     for (size_t V = 0; V < Variants.size(); ++V) {
       if (!Variants[V].Skipped.empty())
         continue;
@@ -1713,8 +1714,8 @@ int runBench(const BenchOptions &O) {
              (*Strips)["same_bits"].get<bool>() ? "same bits" : "BITS DIFFER");
       Sh["strips"] = std::move(*Strips);
       for (size_t V = 0; V < Variants.size(); ++V) {
-        Sh[Variants[V].Key] =
-            benchVariant(BS, Variants[V], V, Span, Geometry, O.Runs);
+        Sh[Variants[V].Key] = benchVariant(BS, Variants[V], BS.Variants[V],
+                                           Span, Geometry, O.Runs);
         printVariant(BS.Name, Variants[V], Sh[Variants[V].Key]);
       }
       ShaderResults.push_back(std::move(Sh));
