@@ -206,6 +206,44 @@ Error checkCanonical(Function &F) {
   return Error::success();
 }
 
+/// I (an fptosi or fptoui) with the result of llvm.fpto[su]i.sat: the
+/// operand is clamped to the integer type's range (NaN to 0) and then
+/// converted, which is always defined. Not the intrinsic itself: x86 has no
+/// vector form of it before AVX10.2, so the backend would convert lane by
+/// lane, a scalar conversion, two clamps and an insert per lane, in every
+/// vectorized kernel; compares, selects and a plain conversion vectorize.
+Value *saturatingConversion(IRBuilder<> &B, Instruction &I) {
+  bool Signed = I.getOpcode() == Instruction::FPToSI;
+  Value *X = I.getOperand(0);
+  Type *FT = X->getType();
+  unsigned W = I.getType()->getScalarSizeInBits();
+  APInt IMin = Signed ? APInt::getSignedMinValue(W) : APInt::getMinValue(W);
+  APInt IMax = Signed ? APInt::getSignedMaxValue(W) : APInt::getMaxValue(W);
+  // The range's ends as FT values inside the range: IMin is 0 or a power
+  // of two, exact; IMax rounds down where FT lacks the bits (2^63 - 1 in a
+  // double becomes 2^63 - 1024).
+  APFloat Lo(FT->getFltSemantics()), Hi(FT->getFltSemantics());
+  Lo.convertFromAPInt(IMin, Signed, APFloat::rmTowardZero);
+  bool HiInexact = Hi.convertFromAPInt(IMax, Signed, APFloat::rmTowardZero) ==
+                   APFloat::opInexact;
+  Value *C = B.CreateSelect(B.CreateFCmpOLT(X, ConstantFP::get(FT, Lo)),
+                            ConstantFP::get(FT, Lo), X);
+  C = B.CreateSelect(B.CreateFCmpOGT(C, ConstantFP::get(FT, Hi)),
+                     ConstantFP::get(FT, Hi), C);
+  C = B.CreateSelect(B.CreateFCmpUNO(X, X), ConstantFP::get(FT, 0.0), C);
+  Value *R =
+      Signed ? B.CreateFPToSI(C, I.getType()) : B.CreateFPToUI(C, I.getType());
+  // Where IMax rounded down, values from the next FT value up saturate to
+  // IMax itself rather than to the rounded bound.
+  if (HiInexact) {
+    APFloat Above = Hi;
+    Above.next(/*nextDown=*/false);
+    R = B.CreateSelect(B.CreateFCmpOGE(X, ConstantFP::get(FT, Above)),
+                       ConstantInt::get(I.getType(), IMax), R);
+  }
+  return R;
+}
+
 /// Step 4 on one function.
 void defineUndefinedBehaviour(Function &F) {
   SmallVector<Instruction *, 32> Work;
@@ -260,12 +298,7 @@ void defineUndefinedBehaviour(Function &F) {
     }
     case Instruction::FPToSI:
     case Instruction::FPToUI: {
-      Intrinsic::ID ID = I->getOpcode() == Instruction::FPToSI
-                             ? Intrinsic::fptosi_sat
-                             : Intrinsic::fptoui_sat;
-      Value *R = B.CreateIntrinsic(
-          ID, {I->getType(), I->getOperand(0)->getType()}, {I->getOperand(0)});
-      I->replaceAllUsesWith(R);
+      I->replaceAllUsesWith(saturatingConversion(B, *I));
       I->eraseFromParent();
       break;
     }

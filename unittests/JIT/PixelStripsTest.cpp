@@ -18,6 +18,7 @@
 #include "shaderjit/Scene.h"
 #include "shaderjit/Shader.h"
 
+#include "llvm/ADT/DenseMap.h"
 #include "llvm/Analysis/LoopInfo.h"
 #include "llvm/IR/InstIterator.h"
 #include "llvm/IR/IntrinsicInst.h"
@@ -89,11 +90,12 @@ std::shared_ptr<const Shader> shader(const std::string &Name) {
 
 /// Builds and optimizes the original kernel with Opts; LaneLoops counts the
 /// lane loops before optimization, Widest (if given) the most doubles in
-/// one vector after it, Stores (if given) the masked stores after it, and
-/// the result is the number of loops the loop vectorizer vectorized.
+/// one vector after it, Calls (if given) the intrinsic calls after it by
+/// intrinsic, and the result is the number of loops the loop vectorizer
+/// vectorized.
 unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
                          unsigned &LaneLoops, unsigned *Widest = nullptr,
-                         unsigned *Stores = nullptr) {
+                         DenseMap<Intrinsic::ID, unsigned> *Calls = nullptr) {
   LLVMContext Ctx;
   auto M = loadShaderModule(S, Ctx);
   EXPECT_TRUE(bool(M));
@@ -111,9 +113,8 @@ unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
   E->optimize(**M, MathMode::Exact);
   unsigned N = 0;
   for (Instruction &I : instructions(*(*M)->getFunction("k"))) {
-    if (auto *Call = dyn_cast<IntrinsicInst>(&I);
-        Stores && Call && Call->getIntrinsicID() == Intrinsic::masked_store)
-      ++*Stores;
+    if (auto *Call = dyn_cast<IntrinsicInst>(&I); Calls && Call)
+      ++(*Calls)[Call->getIntrinsicID()];
     if (auto *VT = dyn_cast<FixedVectorType>(I.getType()))
       if (Widest && VT->getElementType()->isDoubleTy())
         *Widest = std::max(*Widest, unsigned(VT->getNumElements()));
@@ -205,11 +206,37 @@ void Light(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
   EXPECT_EQ(std::count(Lanes.begin(), Lanes.end(), 1u), long(Lanes.size()));
   EXPECT_EQ(std::count(Asked.begin(), Asked.end(), 3u), long(Asked.size()) - 1);
 
-  unsigned LaneLoops = 0, Two = 0, One = 0;
+  unsigned LaneLoops = 0;
+  DenseMap<Intrinsic::ID, unsigned> Two, One;
   EXPECT_EQ(vectorizedLoops(*Phong, Default, LaneLoops, nullptr, &Two), 1u);
   EXPECT_EQ(vectorizedLoops(*Phong, LLVMChoice, LaneLoops, nullptr, &One), 1u);
-  EXPECT_EQ(One, 3u);
-  EXPECT_EQ(Two, 6u);
+  EXPECT_EQ(One[Intrinsic::masked_store], 3u);
+  EXPECT_EQ(Two[Intrinsic::masked_store], 6u);
+}
+
+/// The dialect's saturating double-to-int conversions (noise's lattice
+/// wrap, a shader's own casts) reach the backend as compares, selects and a
+/// plain conversion, which vectorize: llvm.fptosi.sat has no x86 vector
+/// form before AVX10.2 and would be converted one lane at a time.
+TEST(PixelStripsTest, SaturatingConversionsStayVectorInstructions) {
+  auto S = Shader::compileSource(R"(
+#pragma shaderjit param a default(0.5) range(0, 1)
+void Cast(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+          Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+          PImageStruct dib, double a) {
+  int k = (int)(depth * a * 1e10);
+  SetPixelColor(j, i, vec(k % 7, noise(vec(i * a, j, depth)), 0.0), dib);
+}
+)",
+                                 "cast.c");
+  ASSERT_TRUE(S) << S.message();
+  unsigned LaneLoops = 0;
+  DenseMap<Intrinsic::ID, unsigned> Calls;
+  EXPECT_EQ(vectorizedLoops(**S, KernelOptions(), LaneLoops, nullptr, &Calls),
+            1u);
+  EXPECT_EQ(Calls.lookup(Intrinsic::fptosi_sat), 0u);
+  EXPECT_GT(Calls.lookup(Intrinsic::masked_gather), 0u)
+      << "noise's permutation table is read with gathers";
 }
 
 TEST(PixelStripsTest, LoopsThatVaryPerPixelKeepThePixelLoop) {
@@ -371,3 +398,5 @@ TEST(PixelStripsTest, KernelsVectorizeAtTheWidthAskedFor) {
 }
 
 } // namespace
+
+#include "shaderjit/Timing.h"

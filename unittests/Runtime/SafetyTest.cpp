@@ -75,6 +75,55 @@ TEST(SafetyTest, ConversionsSaturateAndShiftsWrap) {
   EXPECT_EQ(C[2], 2) << "the shift amount is taken modulo 32";
 }
 
+/// C's (int) as the dialect defines it: toward zero, saturating, NaN 0.
+double saturated(double V) {
+  if (std::isnan(V))
+    return 0;
+  if (V <= double(INT_MIN))
+    return INT_MIN;
+  if (V >= double(INT_MAX))
+    return INT_MAX;
+  return std::trunc(V);
+}
+
+/// The same conversions on 37 pixels at once, so that they run in the
+/// kernel's vector body and its masked tail, around both ends of the int
+/// range, at huge values, infinities and NaN.
+TEST(SafetyTest, ConversionsSaturateInVectorKernels) {
+  auto S = shaderWith("  double y = x + (i - 18) * 0.25;\n"
+                      "  SetPixelColor(j, i, vec((int)y, (int)(y * 4.0), "
+                      "(int)(-y)), dib);");
+  ASSERT_TRUE(S);
+  KernelConfig C;
+  C.DoubleOutput = true;
+  auto K = compileOriginal(*S, C);
+  ASSERT_TRUE(K) << K.message();
+  PixelSpan Span;
+  for (int P = 0; P < 37; ++P) {
+    Span.I.push_back(P);
+    Span.J.push_back(0);
+    Span.Depth.push_back(0.5f);
+    Span.NormalX.push_back(0);
+    Span.NormalY.push_back(1);
+    Span.NormalZ.push_back(0);
+    Span.PixelIndex.push_back(P);
+  }
+  for (double X :
+       {0.3, -0.3, 2147483647.0, 2147483648.0, -2147483648.0, -2147483649.0,
+        536870911.5, 1e300, -1e300, HUGE_VAL, -HUGE_VAL, std::nan("")}) {
+    SCOPED_TRACE("x = " + std::to_string(X));
+    ColourPlanes Out;
+    ASSERT_TRUE(
+        (*K)->run(Span, makeUniforms(ObjectGeometry(), {0, 0, X}), Out));
+    for (int P = 0; P < 37; ++P) {
+      double V = X + (P - 18) * 0.25;
+      EXPECT_EQ(Out.R[P], saturated(V)) << "pixel " << P;
+      EXPECT_EQ(Out.G[P], saturated(V * 4.0)) << "pixel " << P;
+      EXPECT_EQ(Out.B[P], saturated(-V)) << "pixel " << P;
+    }
+  }
+}
+
 TEST(SafetyTest, EndlessLoopIsStoppedAndReported) {
   auto S = shaderWith("  double t = 0;\n"
                       "  while (x > 0)\n"
