@@ -5,7 +5,8 @@
 /// same bits in a JIT-compiled, vectorized pixel kernel (vector body and
 /// scalar remainder, exact mode) as the same source compiled
 /// natively as scalar C (tools/shaderjit-ulp/Library.c), on arguments over
-/// every exponent and the special values. A specialization that splits
+/// every exponent and the special values; noise gives the bits of Perlin's
+/// reference implementation, written here. A specialization that splits
 /// inside pow gives the original's bits.
 ///
 //===----------------------------------------------------------------------===//
@@ -113,12 +114,84 @@ double nAcos(double X, double) { return ulp_sj_acos(X); }
 double nAtan(double X, double) { return ulp_sj_atan(X); }
 double nAtan2(double X, double Y) { return ulp_sj_atan2(X, Y); }
 
+/// Perlin's reference implementation of his improved noise (SIGGRAPH 2002),
+/// written here independently of the dialect's: the published permutation,
+/// the plain gradient selection and C's int lattice. Its only change is the
+/// lattice coordinate of huge, infinite and NaN points, which C leaves
+/// undefined: the exact floor modulo 256, 0 for the non-finite.
+namespace perlin {
+const int Permutation[256] = {
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,
+    225, 140, 36,  103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190,
+    6,   148, 247, 120, 234, 75,  0,   26,  197, 62,  94,  252, 219, 203, 117,
+    35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174, 20,  125, 136,
+    171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166, 77,  146, 158,
+    231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
+    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209,
+    76,  132, 187, 208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,
+    164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250, 124, 123, 5,
+    202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,
+    58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,
+    154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
+    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,
+    228, 251, 34,  242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,
+    145, 235, 249, 14,  239, 107, 49,  192, 214, 31,  181, 199, 106, 157, 184,
+    84,  204, 176, 115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,
+    222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,  215, 61,  156,
+    180};
+int p(int I) { return Permutation[I & 255]; }
+double fade(double T) { return T * T * T * (T * (T * 6 - 15) + 10); }
+double lerp(double T, double A, double B) { return A + T * (B - A); }
+double grad(int Hash, double X, double Y, double Z) {
+  int H = Hash & 15;
+  double U = H < 8 ? X : Y;
+  double V = H < 4 ? Y : H == 12 || H == 14 ? X : Z;
+  return ((H & 1) == 0 ? U : -U) + ((H & 2) == 0 ? V : -V);
+}
+int lattice(double F) {
+  if (!std::isfinite(F))
+    return 0;
+  double R = std::fmod(F, 256.0);
+  return int(R < 0 ? R + 256 : R);
+}
+double noise(double X, double Y, double Z) {
+  double FX = std::floor(X), FY = std::floor(Y), FZ = std::floor(Z);
+  int XI = lattice(FX), YI = lattice(FY), ZI = lattice(FZ);
+  X -= FX;
+  Y -= FY;
+  Z -= FZ;
+  double U = fade(X), V = fade(Y), W = fade(Z);
+  int A = p(XI) + YI, AA = p(A) + ZI, AB = p(A + 1) + ZI;
+  int B = p(XI + 1) + YI, BA = p(B) + ZI, BB = p(B + 1) + ZI;
+  return lerp(
+      W,
+      lerp(V, lerp(U, grad(p(AA), X, Y, Z), grad(p(BA), X - 1, Y, Z)),
+           lerp(U, grad(p(AB), X, Y - 1, Z), grad(p(BB), X - 1, Y - 1, Z))),
+      lerp(V,
+           lerp(U, grad(p(AA + 1), X, Y, Z - 1),
+                grad(p(BA + 1), X - 1, Y, Z - 1)),
+           lerp(U, grad(p(AB + 1), X, Y - 1, Z - 1),
+                grad(p(BB + 1), X - 1, Y - 1, Z - 1))));
+}
+} // namespace perlin
+
+/// x's moderate values spread over thousands of lattice cells in y and z.
+double nNoise(double X, double Y) {
+  return perlin::noise(X, X * 37.0 + Y, X * 113.0);
+}
+
 const Case Cases[] = {
-    {"exp", "exp(x)", nExp},    {"log", "log(x)", nLog},
-    {"pow", "pow(x, y)", nPow}, {"sin", "sin(x)", nSin},
-    {"cos", "cos(x)", nCos},    {"tan", "tan(x)", nTan},
-    {"asin", "asin(x)", nAsin}, {"acos", "acos(x)", nAcos},
-    {"atan", "atan(x)", nAtan}, {"atan2", "atan2(x, y)", nAtan2},
+    {"exp", "exp(x)", nExp},
+    {"log", "log(x)", nLog},
+    {"pow", "pow(x, y)", nPow},
+    {"sin", "sin(x)", nSin},
+    {"cos", "cos(x)", nCos},
+    {"tan", "tan(x)", nTan},
+    {"asin", "asin(x)", nAsin},
+    {"acos", "acos(x)", nAcos},
+    {"atan", "atan(x)", nAtan},
+    {"atan2", "atan2(x, y)", nAtan2},
+    {"noise", "noise(vec(x, x * 37.0 + y, x * 113.0))", nNoise},
 };
 
 /// A shader whose red is Call on the arguments x, y and the parameter s.
@@ -151,6 +224,8 @@ TEST_P(MathKernelTest, JITVectorKernelMatchesNativeScalarBitForBit) {
     double X = argX(Span, P), Y = argY(Span, P);
     ASSERT_TRUE(sameBits(Out.G[P], X)) << "argument differs at pixel " << P;
     double Want = C.Native(X, Y);
+    // Kernels store every NaN as the canonical quiet NaN.
+    Want = std::isnan(Want) ? std::numeric_limits<double>::quiet_NaN() : Want;
     if (!sameBits(Out.R[P], Want) && ++Bad <= 5)
       ADD_FAILURE() << C.Name << "(" << std::hexfloat << X << ", " << Y
                     << "): kernel " << Out.R[P] << ", native " << Want;
