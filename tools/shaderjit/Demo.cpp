@@ -10,7 +10,8 @@
 /// and the slider's (the original's time over that of whichever shades it;
 /// while the session is still measuring, over that of its updates). Each
 /// speedup is the median over updates of the original's time at that
-/// update's values over the time of the kernel that shaded it.
+/// update's values (the mean of a run just before the update and one just
+/// after it) over the time of the kernel that shaded it.
 /// Then write the paper's Plates 1 and 2: the floor's amplitude at 12, then
 /// 6.
 ///
@@ -136,23 +137,35 @@ int runDemo(const DemoOptions &O) {
       double LoaderMs = 0;
       bool Verified = true;
       std::optional<FrameSource> Chosen;
+      int Index = OS.Program->findParam(P.Name);
       for (double V : sliderValues(P, O.Values)) {
+        // The original runs at the update's values just before the
+        // session's update and just after it, and is timed as the mean of
+        // the two: a kernel that runs right after another on the same
+        // pixels finds its inputs and the thread pool warm, and neither
+        // position is favoured.
+        std::vector<double> Values = S.objects()[Obj].Params;
+        Values[Index] = V;
+        std::vector<double> U = makeUniforms(G->Objects[Obj], Values);
+        ColourPlanes Want;
+        Stopwatch T0;
+        if (Status St = (*Original)->run(Span, U, Want); !St)
+          return fail(St.diagnostics());
+        double BeforeMs = T0.milliseconds();
         if (Status St = S.setValue(P.Name, V); !St)
           return fail(St.diagnostics());
+        T0.restart();
+        if (Status St = (*Original)->run(Span, U, Want); !St)
+          return fail(St.diagnostics());
+        double OrigMs = (BeforeMs + T0.milliseconds()) / 2;
         const FrameStats &F = S.lastFrame();
         if (F.RanLoader)
           LoaderMs = F.LoaderSeconds * 1e3;
         double ShadeMs = std::max(F.ShadeSeconds * 1e3, 1e-6);
         // Compiled synchronously: no frame comes from the plain original.
         Verified &= F.Source != FrameSource::Original;
-        std::vector<double> Values = S.objects()[Obj].Params;
-        ColourPlanes Want;
-        Stopwatch T0;
-        if (Status St = (*Original)->run(
-                Span, makeUniforms(G->Objects[Obj], Values), Want);
-            !St)
-          return fail(St.diagnostics());
-        double OrigMs = T0.milliseconds();
+        // The values the session shaded are the ones timed here.
+        Verified &= S.objects()[Obj].Params == Values;
         OriginalTimes.push_back(OrigMs);
         Verified &= matchesOriginal(S, Span, Want);
         if (F.Source == FrameSource::Reader) {
