@@ -88,6 +88,20 @@ std::shared_ptr<const Shader> shader(const std::string &Name) {
   return S ? *S : nullptr;
 }
 
+/// A shader named Name with the standard inputs and one control parameter
+/// `double a` in [0, 1], whose body is Body.
+Result<std::shared_ptr<const Shader>> shaderWithA(const std::string &Name,
+                                                  const std::string &Body) {
+  std::string Src = "#pragma shaderjit param a default(0.5) range(0, 1)\n"
+                    "void " +
+                    Name;
+  Src += R"((int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
+    Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
+    PImageStruct dib, double a) {
+)";
+  return Shader::compileSource(Src + Body + "}\n", Name + ".c");
+}
+
 /// Builds and optimizes the original kernel with Opts; LaneLoops counts the
 /// lane loops before optimization, Widest (if given) the most doubles in
 /// one vector after it, Calls (if given) the intrinsic calls after it by
@@ -180,15 +194,9 @@ TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
 /// unless a count is asked for.
 TEST(PixelStripsTest, PixelLoopsWithLongArithmeticInterleaveTwoIterations) {
   auto Phong = shader("phong"), Texture = shader("texture");
-  auto Light = Shader::compileSource(R"(
-#pragma shaderjit param a default(0.5) range(0, 1)
-void Light(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
-           Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
-           PImageStruct dib, double a) {
-  SetPixelColor(j, i, vec(a * depth, a, surface_normal.x), dib);
-}
-)",
-                                     "light.c");
+  auto Light = shaderWithA(
+      "Light",
+      "  SetPixelColor(j, i, vec(a * depth, a, surface_normal.x), dib);\n");
   ASSERT_TRUE(Phong && Texture && Light) << Light.message();
   KernelOptions Default, LLVMChoice, Three;
   LLVMChoice.Interleave = 1;
@@ -219,16 +227,10 @@ void Light(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
 /// plain conversion, which vectorize: llvm.fptosi.sat has no x86 vector
 /// form before AVX10.2 and would be converted one lane at a time.
 TEST(PixelStripsTest, SaturatingConversionsStayVectorInstructions) {
-  auto S = Shader::compileSource(R"(
-#pragma shaderjit param a default(0.5) range(0, 1)
-void Cast(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
-          Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
-          PImageStruct dib, double a) {
-  int k = (int)(depth * a * 1e10);
-  SetPixelColor(j, i, vec(k % 7, noise(vec(i * a, j, depth)), 0.0), dib);
-}
-)",
-                                 "cast.c");
+  auto S = shaderWithA(
+      "Cast", "  int k = (int)(depth * a * 1e10);\n"
+              "  SetPixelColor(j, i, vec(k % 7, noise(vec(i * a, j, depth)), "
+              "0.0), dib);\n");
   ASSERT_TRUE(S) << S.message();
   unsigned LaneLoops = 0;
   DenseMap<Intrinsic::ID, unsigned> Calls;
@@ -240,11 +242,7 @@ void Cast(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
 }
 
 TEST(PixelStripsTest, LoopsThatVaryPerPixelKeepThePixelLoop) {
-  auto S = Shader::compileSource(R"(
-#pragma shaderjit param a default(0.5) range(0, 1)
-void Varying(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
-             Matrix view_inverse, Matrix model_inverse, Matrix shade_inverse,
-             PImageStruct dib, double a) {
+  auto S = shaderWithA("Varying", R"(
   double x = 0.0;
   int k = 0;
   while (x < depth * a && k < 100) {
@@ -252,9 +250,7 @@ void Varying(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
     k = k + 1;
   }
   SetPixelColor(j, i, vec(x, a, 0.0), dib);
-}
-)",
-                                 "varying.c");
+)");
   ASSERT_TRUE(S) << S.message();
   unsigned LaneLoops = 0;
   vectorizedLoops(**S, withStrips(true), LaneLoops);
