@@ -43,6 +43,7 @@
 #include "llvm/Support/Path.h"
 #include "llvm/Support/VirtualFileSystem.h"
 #include "llvm/Support/xxhash.h"
+#include "llvm/TargetParser/Host.h"
 
 #include <cmath>
 #include <optional>
@@ -154,6 +155,16 @@ protected:
   }
 };
 
+/// The math library's exact products take one fused multiply-add where the
+/// host CPU, the JIT's target, has it, and Dekker's splitting elsewhere:
+/// the same bits (shaderjit_math.h, sjm_two_prod), an FMA's 2 operations
+/// against the split's 17. The define is in the bitcode's hash, so cached
+/// kernels never mix the two.
+const char *exactProductDefine() {
+  static const bool HasFMA = llvm::sys::getHostCPUFeatures().lookup("fma");
+  return HasFMA ? "-DSJM_FMA" : "-USJM_FMA";
+}
+
 std::string hashHex(llvm::StringRef Data) {
   char Buf[17];
   snprintf(Buf, sizeof(Buf), "%016llx",
@@ -260,6 +271,7 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
                                     "-fmessage-length=0",
                                     "-fno-color-diagnostics",
                                     "-fno-caret-diagnostics",
+                                    exactProductDefine(),
                                     "-Werror=uninitialized",
                                     "-Werror=sometimes-uninitialized",
                                     "-Werror=return-type",

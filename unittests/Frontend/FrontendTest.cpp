@@ -163,7 +163,9 @@ TEST(FrontendTest, CanonicalFormIsScalarSSAWithPureCallsOnly) {
       namespace In = llvm::Intrinsic;
       static const In::ID Exact[] = {In::sqrt,   In::fabs,   In::floor,
                                      In::ceil,   In::trunc,  In::rint,
-                                     In::minnum, In::maxnum, In::copysign};
+                                     In::minnum, In::maxnum, In::copysign,
+                                     In::fma}; // the library's exact products,
+                                               // on FMA hosts
       EXPECT_TRUE(llvm::is_contained(Exact, II->getIntrinsicID()))
           << "not an exact intrinsic: "
           << II->getCalledFunction()->getName().str();

@@ -269,7 +269,8 @@ TEST(MathKernelSplitTest, PowSpecializedOnItsExponentMatchesOriginal) {
 namespace {
 
 /// The paper's example, inside pow: Phong's reader on `specular` computes
-/// exp(specular * log(n_dot_h)) from the cached logarithm and calls nothing.
+/// exp(specular * log(n_dot_h)) from the cached logarithm and calls nothing
+/// but the exact product's fused multiply-add (on FMA hosts).
 TEST(MathKernelSplitTest, PhongSpecularReaderCallsNoPow) {
   auto S = Shader::compileSource(*Shader::shippedSource("phong"), "phong.c");
   ASSERT_TRUE(S) << S.message();
@@ -280,7 +281,10 @@ TEST(MathKernelSplitTest, PhongSpecularReaderCallsNoPow) {
   const SpecializationInfo &Info = (*Sp)->info();
   ASSERT_FALSE(Info.ReaderIsOriginal || Info.Unspecialized) << Info.Reason;
   EXPECT_EQ(Info.ReaderIR.find("pow"), std::string::npos);
-  EXPECT_EQ(Info.ReaderIR.find("call "), std::string::npos);
+  for (size_t At = Info.ReaderIR.find("call "); At != std::string::npos;
+       At = Info.ReaderIR.find("call ", At + 1))
+    EXPECT_EQ(Info.ReaderIR.compare(At, 26, "call double @llvm.fma.f64("), 0)
+        << Info.ReaderIR.substr(At, 60);
   // The loader computes the logarithm; the reader reads it.
   EXPECT_NE(Info.LoaderIR.find("store double"), std::string::npos);
   EXPECT_EQ(Info.BytesPerPixel, 32u);

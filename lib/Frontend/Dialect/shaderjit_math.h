@@ -8,8 +8,10 @@
  *   - Deterministic: only IEEE-754 double operations that round the same on
  *     every x86-64 CPU (+ - * / sqrt, comparisons, integer bit operations),
  *     written so that no result depends on contraction into fused
- *     multiply-adds (products that must be exact use Dekker's splitting).
- *     The same bits come out scalar or vector, at any width, inlined or not.
+ *     multiply-adds. Products that must be exact are exact either way: an
+ *     FMA's remainder where the CPU has one, Dekker's splitting elsewhere
+ *     (sjm_two_prod). The same bits come out scalar or vector, at any
+ *     width, inlined or not, on any CPU.
  *   - Branch-free on the common path: special cases are computed alongside
  *     and chosen with selects (`c ? a : b` on values already computed), so
  *     the loop vectorizer if-converts every routine.
@@ -76,13 +78,23 @@ SJM_FN sjm_dd sjm_split(double a) {
   return sjm_dd_make(hi, a - hi);
 }
 
-/* a * b exactly (Dekker), without a fused multiply-add. */
+/* a * b exactly: p = a * b rounded and its error a b - p. Where the CPU
+ * has a fused multiply-add (SJM_FMA, which the front end defines for such
+ * a host), the error is one FMA; elsewhere Dekker's algorithm on Veltkamp's
+ * split. Both are exact for |a|, |b| < 2^995 and an error above the
+ * subnormal range, which every use here keeps wherever the error reaches a
+ * result, so the two give the same bits: MathKernelTest compares the JIT's
+ * kernels with the library built natively, which splits. */
 SJM_FN sjm_dd sjm_two_prod(double a, double b) {
   double p = a * b;
+#ifdef SJM_FMA
+  return sjm_dd_make(p, __builtin_fma(a, b, -p));
+#else
   sjm_dd as = sjm_split(a), bs = sjm_split(b);
   double err = ((as.hi * bs.hi - p) + as.hi * bs.lo + as.lo * bs.hi) +
                as.lo * bs.lo;
   return sjm_dd_make(p, err);
+#endif
 }
 
 
