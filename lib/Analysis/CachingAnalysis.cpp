@@ -37,9 +37,9 @@
 ///    More generally, a cached value that a few cheap operations
 ///    (MaxRecomputeOps) compute from what the reader has anyway (cached or
 ///    recomputed values, uniforms, constants) is recomputed: its slot goes
-///    for no new one. The inlined math library needs this: the Dekker
-///    split of a cached logarithm is three operations on it, not two more
-///    slots.
+///    for no new one. The inlined math library needs this where its exact
+///    products are Dekker's (CPUs without FMA): the split of a cached
+///    logarithm is three operations on it, not two more slots.
 /// 6. What remains: uniform instructions are Uniform, the rest of the
 ///    independent ones Static (loader only).
 ///
