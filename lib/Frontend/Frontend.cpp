@@ -160,9 +160,10 @@ protected:
 /// the same bits (shaderjit_math.h, sjm_two_prod), an FMA's 2 operations
 /// against the split's 17. The define is in the bitcode's hash, so cached
 /// kernels never mix the two.
-const char *exactProductDefine() {
-  static const bool HasFMA = llvm::sys::getHostCPUFeatures().lookup("fma");
-  return HasFMA ? "-DSJM_FMA" : "-USJM_FMA";
+const char *exactProductDefine(ExactProducts Products) {
+  return Products == ExactProducts::Host && hostFusesExactProducts()
+             ? "-DSJM_FMA"
+             : "-USJM_FMA";
 }
 
 std::string hashHex(llvm::StringRef Data) {
@@ -230,10 +231,21 @@ Shader::compileFile(const std::string &Path) {
   return compileSource(*Text, Path);
 }
 
+bool hostFusesExactProducts() {
+  static const bool HasFMA = llvm::sys::getHostCPUFeatures().lookup("fma");
+  return HasFMA;
+}
+
 Result<std::shared_ptr<const Shader>>
 Shader::compileSource(const std::string &Source, const std::string &Name) {
+  return compileShaderSource(Source, Name, ExactProducts::Host);
+}
+
+Result<std::shared_ptr<const Shader>>
+compileShaderSource(const std::string &Source, const std::string &Name,
+                    ExactProducts Products) {
   Stopwatch T0;
-  auto I = std::make_unique<Impl>();
+  auto I = std::make_unique<Shader::Impl>();
   I->FileName = Name;
   I->Source = Source;
   std::vector<Diagnostic> Diags;
@@ -271,7 +283,7 @@ Shader::compileSource(const std::string &Source, const std::string &Name) {
                                     "-fmessage-length=0",
                                     "-fno-color-diagnostics",
                                     "-fno-caret-diagnostics",
-                                    exactProductDefine(),
+                                    exactProductDefine(Products),
                                     "-Werror=uninitialized",
                                     "-Werror=sometimes-uninitialized",
                                     "-Werror=return-type",

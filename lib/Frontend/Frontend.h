@@ -55,6 +55,20 @@ llvm::Error canonicalizeShader(llvm::Module &M, const ShaderInterface &Iface);
 /// coordinates.
 void lowerSurfaceInputs(llvm::Function &Shade);
 
+/// How the math library computes its exact products (shaderjit_math.h,
+/// sjm_two_prod): one fused multiply-add where the host CPU has it (Host,
+/// what Shader::compileSource does), or Dekker's split (Split, what a CPU
+/// without FMA runs). Both give the same bits.
+enum class ExactProducts { Host, Split };
+
+/// Whether ExactProducts::Host is the fused form on this machine.
+bool hostFusesExactProducts();
+
+/// Shader::compileSource with the exact products chosen.
+Result<std::shared_ptr<const Shader>>
+compileShaderSource(const std::string &Source, const std::string &Name,
+                    ExactProducts Products);
+
 /// Parses a private copy of S's canonical module into Ctx.
 llvm::Expected<std::unique_ptr<llvm::Module>>
 loadShaderModule(const Shader &S, llvm::LLVMContext &Ctx);

@@ -13,8 +13,11 @@
 
 #include "Library.h"
 
+#include "Frontend/Frontend.h"
+
 #include "shaderjit/Check.h"
 #include "shaderjit/Engine.h"
+#include "shaderjit/Scene.h"
 #include "shaderjit/Shader.h"
 
 #include "gtest/gtest.h"
@@ -208,29 +211,36 @@ bool sameBits(double A, double B) { return std::memcmp(&A, &B, 8) == 0; }
 
 class MathKernelTest : public ::testing::TestWithParam<Case> {};
 
+/// Both forms of the exact products: the host's (FMA on an FMA host) and
+/// Dekker's split, which a CPU without FMA runs.
 TEST_P(MathKernelTest, JITVectorKernelMatchesNativeScalarBitForBit) {
   const Case &C = GetParam();
-  auto S = Shader::compileSource(shaderFor(C.Call), std::string(C.Name) + ".c");
-  ASSERT_TRUE(S) << S.message();
-  KernelConfig Config;
-  Config.DoubleOutput = true;
-  auto K = compileOriginal(**S, Config);
-  ASSERT_TRUE(K) << K.message();
   PixelSpan Span = argumentSpan(20011);
-  ColourPlanes Out;
-  ASSERT_TRUE((*K)->run(Span, makeUniforms(ObjectGeometry(), {1.0}), Out));
-  unsigned Bad = 0;
-  for (size_t P = 0; P < Span.size(); ++P) {
-    double X = argX(Span, P), Y = argY(Span, P);
-    ASSERT_TRUE(sameBits(Out.G[P], X)) << "argument differs at pixel " << P;
-    double Want = C.Native(X, Y);
-    // Kernels store every NaN as the canonical quiet NaN.
-    Want = std::isnan(Want) ? std::numeric_limits<double>::quiet_NaN() : Want;
-    if (!sameBits(Out.R[P], Want) && ++Bad <= 5)
-      ADD_FAILURE() << C.Name << "(" << std::hexfloat << X << ", " << Y
-                    << "): kernel " << Out.R[P] << ", native " << Want;
+  for (ExactProducts Products : {ExactProducts::Host, ExactProducts::Split}) {
+    SCOPED_TRACE(Products == ExactProducts::Host ? "host products"
+                                                 : "split products");
+    auto S = compileShaderSource(shaderFor(C.Call), std::string(C.Name) + ".c",
+                                 Products);
+    ASSERT_TRUE(S) << S.message();
+    KernelConfig Config;
+    Config.DoubleOutput = true;
+    auto K = compileOriginal(**S, Config);
+    ASSERT_TRUE(K) << K.message();
+    ColourPlanes Out;
+    ASSERT_TRUE((*K)->run(Span, makeUniforms(ObjectGeometry(), {1.0}), Out));
+    unsigned Bad = 0;
+    for (size_t P = 0; P < Span.size(); ++P) {
+      double X = argX(Span, P), Y = argY(Span, P);
+      ASSERT_TRUE(sameBits(Out.G[P], X)) << "argument differs at pixel " << P;
+      double Want = C.Native(X, Y);
+      // Kernels store every NaN as the canonical quiet NaN.
+      Want = std::isnan(Want) ? std::numeric_limits<double>::quiet_NaN() : Want;
+      if (!sameBits(Out.R[P], Want) && ++Bad <= 5)
+        ADD_FAILURE() << C.Name << "(" << std::hexfloat << X << ", " << Y
+                      << "): kernel " << Out.R[P] << ", native " << Want;
+    }
+    EXPECT_EQ(Bad, 0u);
   }
-  EXPECT_EQ(Bad, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, MathKernelTest, ::testing::ValuesIn(Cases),
@@ -288,6 +298,57 @@ TEST(MathKernelSplitTest, PhongSpecularReaderCallsNoPow) {
   // The loader computes the logarithm; the reader reads it.
   EXPECT_NE(Info.LoaderIR.find("store double"), std::string::npos);
   EXPECT_EQ(Info.BytesPerPixel, 32u);
+}
+
+/// The shipped shaders with the host's exact products and with the split
+/// ones give the same images, unspecialized and through loader and reader
+/// (on an FMA host the two are different code).
+TEST(MathKernelSplitTest, ExactProductsFusedOrSplitGiveTheSameImages) {
+  auto G = renderGBuffer(defaultScene(), 160, 120);
+  ASSERT_TRUE(G) << G.message();
+  PixelSpan Floor = gatherPixels(*G, 1);
+  ASSERT_GT(Floor.size(), 1000u);
+  struct Case {
+    const char *Shader;
+    const char *Param;
+  } Cases[] = {{"phong", "specular"}, {"phong", "lx"}, {"texture", "specular"}};
+  KernelConfig Config;
+  Config.DoubleOutput = true;
+  SpecializeOptions Opts;
+  Opts.Kernel = Config;
+  for (const Case &C : Cases) {
+    SCOPED_TRACE(std::string(C.Shader) + " on " + C.Param);
+    ColourPlanes Out[2][2];
+    std::string Hash[2];
+    for (int K = 0; K < 2; ++K) {
+      auto S = compileShaderSource(
+          *Shader::shippedSource(C.Shader), std::string(C.Shader) + ".c",
+          K ? ExactProducts::Split : ExactProducts::Host);
+      ASSERT_TRUE(S) << S.message();
+      Hash[K] = (*S)->irHash();
+      std::vector<double> Loaded = (*S)->defaultValues(), Moved = Loaded;
+      int Index = (*S)->findParam(C.Param);
+      Moved[Index] = (*S)->params()[Index].at(0.8);
+      std::vector<double> U0 = makeUniforms(G->Objects[0], Loaded),
+                          U1 = makeUniforms(G->Objects[0], Moved);
+      auto O = compileOriginal(**S, Config);
+      auto Sp = specialize(**S, {C.Param}, Opts);
+      ASSERT_TRUE(O && Sp);
+      ASSERT_TRUE((*O)->run(Floor, U1, Out[K][0]));
+      CacheBuffer Cache = (*Sp)->allocateCache(Floor.size());
+      ASSERT_TRUE((*Sp)->runLoader(Floor, U0, Cache, Out[K][1]));
+      ASSERT_TRUE((*Sp)->runReader(Floor, U1, Cache, Out[K][1]));
+    }
+    if (hostFusesExactProducts())
+      EXPECT_NE(Hash[0], Hash[1]) << "an FMA host compiles the fused form";
+    for (int Kernel = 0; Kernel < 2; ++Kernel)
+      for (std::vector<double> ColourPlanes::*Plane :
+           {&ColourPlanes::R, &ColourPlanes::G, &ColourPlanes::B})
+        EXPECT_EQ(std::memcmp((Out[0][Kernel].*Plane).data(),
+                              (Out[1][Kernel].*Plane).data(), Floor.size() * 8),
+                  0)
+            << (Kernel ? "loader and reader" : "original");
+  }
 }
 
 } // namespace
