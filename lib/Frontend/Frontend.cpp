@@ -9,8 +9,10 @@
 /// 2. clang runs as `-O2 -Xclang -disable-llvm-passes` (not -O0, which would
 ///    mark every function optnone), `-fno-math-errno` (math calls become
 ///    pure intrinsics) and `-ffp-contract=off` (no fused multiply-add forms
-///    differently in split code). The IR is target-neutral; the JIT sets its
-///    own CPU and features on every function it compiles.
+///    differently in split code). The IR is target-neutral but for
+///    `-DSJM_FMA` on hosts with FMA (the math library's exact products, the
+///    same bits either way); the JIT sets its own CPU and features on every
+///    function it compiles.
 /// 3. A preprocessor-only pass refuses `::`, on which clang's C parser can
 ///    loop forever (ScopeTokenScan).
 /// 4. The dialect checker runs on the AST before IR emission; clang's own
