@@ -102,6 +102,21 @@ Result<std::shared_ptr<const Shader>> shaderWithA(const std::string &Name,
   return Shader::compileSource(Src + Body + "}\n", Name + ".c");
 }
 
+/// S's module with its original kernel `k` built with Opts, before
+/// optimization; null (and a test failure) if S does not load.
+std::unique_ptr<Module>
+originalKernel(const Shader &S, const KernelOptions &Opts, LLVMContext &Ctx) {
+  auto M = loadShaderModule(S, Ctx);
+  EXPECT_TRUE(bool(M));
+  if (!M) {
+    consumeError(M.takeError());
+    return nullptr;
+  }
+  buildKernel(**M, *(*M)->getFunction(shadeabi::ShadeFunction), "k",
+              KernelKind::Original, 0, Opts);
+  return std::move(*M);
+}
+
 /// Builds and optimizes the original kernel with Opts; LaneLoops counts the
 /// lane loops before optimization, Widest (if given) the most doubles in
 /// one vector after it, Calls (if given) the intrinsic calls after it by
@@ -111,22 +126,19 @@ unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
                          unsigned &LaneLoops, unsigned *Widest = nullptr,
                          DenseMap<Intrinsic::ID, unsigned> *Calls = nullptr) {
   LLVMContext Ctx;
-  auto M = loadShaderModule(S, Ctx);
-  EXPECT_TRUE(bool(M));
+  std::unique_ptr<Module> M = originalKernel(S, Opts, Ctx);
   if (!M)
     return 0;
-  buildKernel(**M, *(*M)->getFunction(shadeabi::ShadeFunction), "k",
-              KernelKind::Original, 0, Opts);
   LaneLoops = 0;
-  for (BasicBlock &BB : *(*M)->getFunction("k.loop"))
+  for (BasicBlock &BB : *M->getFunction("k.loop"))
     LaneLoops += BB.getName().ends_with(".lanes");
   auto E = JITEngine::get();
   EXPECT_TRUE(bool(E));
   if (!E)
     return 0;
-  E->optimize(**M, MathMode::Exact);
+  E->optimize(*M, MathMode::Exact);
   unsigned N = 0;
-  for (Instruction &I : instructions(*(*M)->getFunction("k"))) {
+  for (Instruction &I : instructions(*M->getFunction("k"))) {
     if (auto *Call = dyn_cast<IntrinsicInst>(&I); Calls && Call)
       ++(*Calls)[Call->getIntrinsicID()];
     if (auto *VT = dyn_cast<FixedVectorType>(I.getType()))
@@ -148,14 +160,11 @@ unsigned vectorizedLoops(const Shader &S, const KernelOptions &Opts,
 std::vector<unsigned> interleaveCounts(const Shader &S,
                                        const KernelOptions &Opts) {
   LLVMContext Ctx;
-  auto M = loadShaderModule(S, Ctx);
-  EXPECT_TRUE(bool(M));
+  std::unique_ptr<Module> M = originalKernel(S, Opts, Ctx);
   if (!M)
     return {};
-  buildKernel(**M, *(*M)->getFunction(shadeabi::ShadeFunction), "k",
-              KernelKind::Original, 0, Opts);
   std::vector<unsigned> Counts;
-  for (BasicBlock &BB : *(*M)->getFunction("k.loop")) {
+  for (BasicBlock &BB : *M->getFunction("k.loop")) {
     MDNode *ID = BB.getTerminator()->getMetadata(LLVMContext::MD_loop);
     if (!ID ||
         !findOptionMDForLoopID(ID, "llvm.loop.vectorize.predicate.enable"))
@@ -394,5 +403,3 @@ TEST(PixelStripsTest, KernelsVectorizeAtTheWidthAskedFor) {
 }
 
 } // namespace
-
-#include "shaderjit/Timing.h"

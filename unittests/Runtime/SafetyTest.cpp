@@ -24,20 +24,28 @@ std::shared_ptr<const Shader> shaderWith(const std::string &Body) {
   return S ? *S : nullptr;
 }
 
+/// N pixels in a row (i = 0 .. N-1, j = 0) at depth 0.5, facing up.
+PixelSpan rowOfPixels(int N) {
+  PixelSpan Span;
+  for (int P = 0; P < N; ++P) {
+    Span.I.push_back(P);
+    Span.J.push_back(0);
+    Span.Depth.push_back(0.5f);
+    Span.NormalX.push_back(0);
+    Span.NormalY.push_back(1);
+    Span.NormalZ.push_back(0);
+    Span.PixelIndex.push_back(P);
+  }
+  return Span;
+}
+
 /// The colour the unspecialized shader gives on one pixel.
 std::array<double, 3> shadeOne(const Shader &S, double A, double B, double X) {
   KernelConfig C;
   C.DoubleOutput = true;
   auto K = compileOriginal(S, C);
   EXPECT_TRUE(K) << K.message();
-  PixelSpan Span;
-  Span.I = {3};
-  Span.J = {4};
-  Span.Depth = {0.5f};
-  Span.NormalX = {0};
-  Span.NormalY = {1};
-  Span.NormalZ = {0};
-  Span.PixelIndex = {0};
+  PixelSpan Span = rowOfPixels(1);
   ColourPlanes Out;
   EXPECT_TRUE((*K)->run(Span, makeUniforms(ObjectGeometry(), {A, B, X}), Out));
   return {Out.R[0], Out.G[0], Out.B[0]};
@@ -98,16 +106,7 @@ TEST(SafetyTest, ConversionsSaturateInVectorKernels) {
   C.DoubleOutput = true;
   auto K = compileOriginal(*S, C);
   ASSERT_TRUE(K) << K.message();
-  PixelSpan Span;
-  for (int P = 0; P < 37; ++P) {
-    Span.I.push_back(P);
-    Span.J.push_back(0);
-    Span.Depth.push_back(0.5f);
-    Span.NormalX.push_back(0);
-    Span.NormalY.push_back(1);
-    Span.NormalZ.push_back(0);
-    Span.PixelIndex.push_back(P);
-  }
+  PixelSpan Span = rowOfPixels(37);
   for (double X :
        {0.3, -0.3, 2147483647.0, 2147483648.0, -2147483648.0, -2147483649.0,
         536870911.5, 1e300, -1e300, HUGE_VAL, -HUGE_VAL, std::nan("")}) {
