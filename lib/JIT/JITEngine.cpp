@@ -21,6 +21,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "JIT/JIT.h"
+#include "JIT/SharedDivisors.h"
 #include "Support/AnalysisManagers.h"
 #include "Support/ShadeABI.h"
 
@@ -279,6 +280,8 @@ void JITEngine::optimize(Module &M, MathMode Mode) {
   // passes would otherwise simplify it before its own dead-code elimination.
   MPM.addPass(GlobalDCEPass());
   MPM.addPass(PB.buildPerModuleDefaultPipeline(OptimizationLevel::O3));
+  // On the vectorized code, whose divisions it rewrites with a branch.
+  MPM.addPass(createModuleToFunctionPassAdaptor(SharedDivisorsPass()));
   MPM.run(M, AM.MAM);
 }
 
