@@ -320,7 +320,10 @@ Engine::specialize(const Shader &S, const std::vector<std::string> &Params,
   std::shared_ptr<const Specialization> FromDisk;
   if (!Path.empty())
     FromDisk = P->loadFromDisk(Key, Path, Options.Kernel.DoubleOutput, S);
-  R Out = FromDisk ? R(FromDisk) : shaderjit::specialize(S, Params, Options);
+  R Out = FromDisk ? R(FromDisk)
+                   : specializeSharingOriginal(S, Params, Options, [&] {
+                       return original(S, Options.Kernel);
+                     });
   {
     std::lock_guard<std::mutex> L(P->Mutex);
     if (FromDisk)

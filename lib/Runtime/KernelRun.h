@@ -6,6 +6,9 @@
 #include "JIT/Kernel.h"
 #include "shaderjit/Engine.h"
 
+#include <functional>
+#include <memory>
+
 namespace shaderjit {
 
 /// Arguments for a kernel over Span; Out (resized here) may be null for a
@@ -22,6 +25,23 @@ Status checkKernelConfig(const KernelConfig &Config, const std::string &Shader);
 /// The kernel builder's options for Config on this JIT's target
 /// (KernelConfig::VectorBits 0 resolved to the widest registers).
 KernelOptions kernelOptions(const KernelConfig &Config, const JITEngine &JIT);
+
+/// The compiled code of an original kernel from compileOriginal (null for
+/// any other OriginalKernel). Its kernel has the reader kernel's symbol name
+/// (SpecializationImpl.h), so a specialization whose reader is the original
+/// can run, store and reload the same code.
+std::shared_ptr<const CompiledModule> originalCode(const OriginalKernel &K);
+
+/// Where specialize gets the original kernel for a specialization whose
+/// reader is the original, instead of compiling another copy.
+using OriginalSource =
+    std::function<Result<std::shared_ptr<const OriginalKernel>>()>;
+
+/// shaderjit::specialize, sharing Original's code (when given) where the
+/// reader is the unspecialized shader.
+Result<std::shared_ptr<const Specialization>> specializeSharingOriginal(
+    const Shader &S, const std::vector<std::string> &Params,
+    const SpecializeOptions &Options, const OriginalSource &Original);
 
 /// The error for a kernel stopped by its iteration budget.
 Diagnostic budgetExceeded(const std::string &Shader);

@@ -2,7 +2,9 @@
 ///
 /// \file
 /// compileOriginal: a private copy of the canonical module, `sj.shade`
-/// wrapped by buildKernel into a pixel loop, compiled by the process's JIT.
+/// wrapped by buildKernel into a pixel loop, compiled by the process's JIT
+/// under the reader kernel's name (a specialization whose reader is the
+/// original shares the code).
 ///
 //===----------------------------------------------------------------------===//
 
@@ -10,6 +12,7 @@
 #include "JIT/JIT.h"
 #include "Runtime/KernelRun.h"
 #include "Runtime/Parallel.h"
+#include "Runtime/SpecializationImpl.h"
 #include "Support/ShadeABI.h"
 #include "shaderjit/Engine.h"
 
@@ -30,7 +33,7 @@ namespace {
 
 class JITOriginalKernel : public OriginalKernel {
 public:
-  JITOriginalKernel(std::unique_ptr<CompiledModule> Code, bool Double,
+  JITOriginalKernel(std::shared_ptr<const CompiledModule> Code, bool Double,
                     SpecializeTimings T, std::string Name)
       : Code(std::move(Code)), Double(Double), Timings(T),
         Name(std::move(Name)) {}
@@ -49,15 +52,21 @@ public:
   unsigned NumParams = 0;
 
   const SpecializeTimings &timings() const override { return Timings; }
+  const std::shared_ptr<const CompiledModule> &code() const { return Code; }
 
 private:
-  std::unique_ptr<CompiledModule> Code;
+  std::shared_ptr<const CompiledModule> Code;
   bool Double;
   SpecializeTimings Timings;
   std::string Name;
 };
 
 } // namespace
+
+std::shared_ptr<const CompiledModule> originalCode(const OriginalKernel &K) {
+  auto *J = dynamic_cast<const JITOriginalKernel *>(&K);
+  return J ? J->code() : nullptr;
+}
 
 Diagnostic budgetExceeded(const std::string &Shader) {
   return Diagnostic::error(
@@ -191,8 +200,8 @@ compileOriginal(const Shader &S, const KernelConfig &Config) {
     return Fail(M.takeError());
   Function *Shade = (*M)->getFunction(shadeabi::ShadeFunction);
   KernelOptions Opts = kernelOptions(Config, *Engine);
-  buildKernel(**M, *Shade, "sj.original", KernelKind::Original, 0, Opts);
-  auto Code = Engine->compile(std::move(*M), std::move(Ctx), {"sj.original"},
+  buildKernel(**M, *Shade, ReaderKernelName, KernelKind::Original, 0, Opts);
+  auto Code = Engine->compile(std::move(*M), std::move(Ctx), {ReaderKernelName},
                               Opts.Mode);
   if (!Code)
     return Fail(Code.takeError());

@@ -23,8 +23,8 @@ class JITSpecialization : public Specialization {
 public:
   /// Code holds the loader then the reader kernel, or only the reader when
   /// HasLoader is false (an unspecialized fallback).
-  JITSpecialization(std::unique_ptr<CompiledModule> Code, SpecializationInfo I,
-                    bool Double, bool HasLoader)
+  JITSpecialization(std::shared_ptr<const CompiledModule> Code,
+                    SpecializationInfo I, bool Double, bool HasLoader)
       : Code(std::move(Code)), Info(std::move(I)), Double(Double),
         HasLoader(HasLoader) {}
 
@@ -46,7 +46,7 @@ public:
 private:
   Status checkCache(const PixelSpan &Span, const CacheBuffer &Cache) const;
 
-  std::unique_ptr<CompiledModule> Code;
+  std::shared_ptr<const CompiledModule> Code;
   SpecializationInfo Info;
   bool Double;
   bool HasLoader;

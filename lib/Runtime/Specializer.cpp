@@ -176,6 +176,12 @@ CacheBuffer Specialization::allocateCache(size_t N) const {
 Result<std::shared_ptr<const Specialization>>
 specialize(const Shader &S, const std::vector<std::string> &Params,
            const SpecializeOptions &Options) {
+  return specializeSharingOriginal(S, Params, Options, nullptr);
+}
+
+Result<std::shared_ptr<const Specialization>> specializeSharingOriginal(
+    const Shader &S, const std::vector<std::string> &Params,
+    const SpecializeOptions &Options, const OriginalSource &Original) {
   auto Fail = [&](const std::string &Msg) {
     return Result<std::shared_ptr<const Specialization>>(
         Diagnostic::error(S.fileName(), Msg));
@@ -299,14 +305,28 @@ specialize(const Shader &S, const std::vector<std::string> &Params,
   StripDebugInfo(*M);
   Info.Timings.Analysis = T0.seconds();
 
-  auto Code = Engine->compile(std::move(M), std::move(Ctx), Names, KOpts.Mode);
-  if (!Code)
-    return Fail(toString(Code.takeError()));
-  Info.Timings.Optimize = (*Code)->timings().Optimize;
-  Info.Timings.Link = (*Code)->timings().Link;
+  // A reader that is the original shader (not reassociated, which the
+  // original kernel is not) is the original kernel's code: no second copy
+  // to compile.
+  std::shared_ptr<const CompiledModule> Code;
   bool HasLoader = Names.size() == 2;
+  if (!HasLoader && Original && !Options.Kernel.Reassociate) {
+    Result<std::shared_ptr<const OriginalKernel>> K = Original();
+    if (!K)
+      return K.diagnostics();
+    Code = originalCode(**K);
+  }
+  if (!Code) {
+    auto Compiled =
+        Engine->compile(std::move(M), std::move(Ctx), Names, KOpts.Mode);
+    if (!Compiled)
+      return Fail(toString(Compiled.takeError()));
+    Info.Timings.Optimize = (*Compiled)->timings().Optimize;
+    Info.Timings.Link = (*Compiled)->timings().Link;
+    Code = std::move(*Compiled);
+  }
   auto Spec = std::make_shared<JITSpecialization>(
-      std::move(*Code), std::move(Info), KOpts.DoubleOutput, HasLoader);
+      std::move(Code), std::move(Info), KOpts.DoubleOutput, HasLoader);
   Spec->ShaderName = S.fileName();
   Spec->NumParams = unsigned(S.params().size());
   return std::shared_ptr<const Specialization>(Spec);

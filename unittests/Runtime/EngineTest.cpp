@@ -2,6 +2,8 @@
 
 #include "RuntimeTestUtil.h"
 
+#include "shaderjit/Check.h"
+
 #include <fstream>
 #include <thread>
 
@@ -77,6 +79,51 @@ TEST(EngineTest, DiskCacheServesAnotherEngine) {
   // as a double-double.
   EXPECT_EQ((*Sp)->info().BytesPerPixel, 32u);
   EXPECT_EQ(runSpecular(**Sp, 42), Want);
+}
+
+TEST(EngineTest, AReaderThatIsTheOriginalSharesTheOriginalsCode) {
+  std::string Dir = freshDir("shared");
+  auto T =
+      Shader::compileSource(*Shader::shippedSource("texture"), "texture.c");
+  ASSERT_TRUE(T) << T.message();
+  const SmallScene &Sc = smallScene();
+  PixelSpan Span = gatherPixels(Sc.G, 1);
+  std::vector<double> U = makeUniforms(Sc.G.Objects[0], (*T)->defaultValues());
+  ColourPlanes Want, Got;
+  {
+    Engine E(inDir(Dir));
+    auto Orig = E.original(**T);
+    ASSERT_TRUE(Orig) << Orig.message();
+    ASSERT_TRUE((*Orig)->run(Span, U, Want));
+    // scale_x moves the noise's every lookup: the reader is the original.
+    auto Sp = E.specialize(**T, {"scale_x"});
+    ASSERT_TRUE(Sp) << Sp.message();
+    ASSERT_TRUE((*Sp)->info().ReaderIsOriginal);
+    // Nothing compiled: the original kernel's code serves.
+    EXPECT_EQ((*Sp)->info().Timings.Optimize, 0.0);
+    EXPECT_EQ((*Sp)->info().Timings.Link, 0.0);
+    CacheBuffer Cache = (*Sp)->allocateCache(Span.size());
+    ASSERT_TRUE((*Sp)->runLoader(Span, U, Cache, Got));
+    ASSERT_TRUE((*Sp)->runReader(Span, U, Cache, Got));
+    EXPECT_TRUE(comparePlanes(Want, Got).exact());
+    // Reassociation changes the original, so that one compiles its own.
+    SpecializeOptions Re;
+    Re.Kernel.Reassociate = true;
+    auto R = E.specialize(**T, {"scale_x"}, Re);
+    ASSERT_TRUE(R) << R.message();
+    EXPECT_GT((*R)->info().Timings.Link, 0.0);
+  }
+  // The shared code went to disk under the reader's name, and serves.
+  Engine B(inDir(Dir));
+  auto Sp = B.specialize(**T, {"scale_x"});
+  ASSERT_TRUE(Sp) << Sp.message();
+  EXPECT_EQ(B.stats().DiskHits, 1u);
+  EXPECT_EQ(B.stats().Compiles, 0u);
+  CacheBuffer Cache = (*Sp)->allocateCache(Span.size());
+  ColourPlanes Again;
+  ASSERT_TRUE((*Sp)->runLoader(Span, U, Cache, Again));
+  ASSERT_TRUE((*Sp)->runReader(Span, U, Cache, Again));
+  EXPECT_TRUE(comparePlanes(Want, Again).exact());
 }
 
 /// Damages the one entry in Dir with F, then checks that a new engine
