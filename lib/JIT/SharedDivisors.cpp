@@ -12,11 +12,12 @@
 /// Markstein's theorem: with y within half an ulp of 1 / d and q1 within one
 /// ulp of a / d, the remainder a - q1 d is exact and q is the correctly
 /// rounded quotient, provided that nothing overflows or underflows. That
-/// holds when 2^-250 <= |d| <= 2^250 and 2^-240 <= |q0| <= 2^240: then a,
-/// y, every product and the remainder's last bit stay far inside the
-/// exponent range. A zero a gives q0 = a / d exactly (the signed zero) and
-/// is kept as such. If any lane is outside, the block divides as written,
-/// on a branch the common case does not take.
+/// holds when 2^-200 <= |d| <= 2^200 and 2^-300 <= |a| <= 2^300: then
+/// 2^-501 < |a / d| < 2^501, and y, every product and the remainder's last
+/// bit stay far inside the exponent range. A zero a gives q0 = a / d
+/// exactly (the signed zero) and a zero q, so q takes q0's sign, which is
+/// q's own for every other a. If any lane is outside, the block divides as
+/// written, on a branch the common case does not take.
 ///
 //===----------------------------------------------------------------------===//
 
@@ -25,6 +26,7 @@
 #include "llvm/ADT/STLExtras.h"
 #include "llvm/ADT/SmallPtrSet.h"
 #include "llvm/ADT/SmallVector.h"
+#include "llvm/ADT/bit.h"
 #include "llvm/IR/Function.h"
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/Instructions.h"
@@ -38,8 +40,8 @@ namespace shaderjit {
 namespace {
 
 /// The range in which the refinement is exact (the file comment).
-constexpr double MinDivisor = 0x1p-250, MaxDivisor = 0x1p250;
-constexpr double MinQuotient = 0x1p-240, MaxQuotient = 0x1p240;
+constexpr double MinDivisor = 0x1p-200, MaxDivisor = 0x1p200;
+constexpr double MinNumerator = 0x1p-300, MaxNumerator = 0x1p300;
 
 bool hasFMA(const Function &F) {
   if (!F.hasFnAttribute("target-features"))
@@ -84,9 +86,10 @@ struct BlockCost {
   double Ports = 0;
 
   /// Vector-port instructions of one refined quotient (a multiply, four
-  /// fused multiply-adds, the range and zero tests, the select) and of
-  /// a group (the divisor's range test and the reduction).
-  static constexpr double PerQuotient = 12, PerGroup = 5;
+  /// fused multiply-adds, the sign, the numerator's magnitude and its part
+  /// of the range tests) and of a group (the divisor's range test, the
+  /// numerators' two compares and the reduction).
+  static constexpr double PerQuotient = 10, PerGroup = 9;
   /// Blocks shorter than 256 other vector instructions are left alone: the
   /// refinement lengthens the divisions' chain, and in short loop bodies
   /// (the lane loops of pixel strips) it measured no faster.
@@ -127,28 +130,50 @@ void refine(ArrayRef<Instruction *> Group) {
   Value *D = First.getOperand(1);
   Type *Ty = First.getType();
   IRBuilder<> B(&First);
-  auto WithinMagnitudes = [&](Value *V, double Lo, double Hi) {
-    Value *Abs = B.CreateUnaryIntrinsic(Intrinsic::fabs, V);
-    return B.CreateAnd(B.CreateFCmpOGE(Abs, ConstantFP::get(Ty, Lo)),
-                       B.CreateFCmpOLE(Abs, ConstantFP::get(Ty, Hi)));
+  // Magnitudes as the bits of |x|, which order as the magnitudes do.
+  Type *BitsTy = Ty->getWithNewType(B.getInt64Ty());
+  auto MagnitudeBits = [&](Value *V) {
+    return B.CreateAnd(B.CreateBitCast(V, BitsTy),
+                       ConstantInt::get(BitsTy, ~(uint64_t(1) << 63)));
+  };
+  auto Bits = [&](double X) {
+    return ConstantInt::get(BitsTy, bit_cast<uint64_t>(X));
   };
   auto FMA = [&](Value *X, Value *Y, Value *Z) {
     return B.CreateIntrinsic(Intrinsic::fma, {Ty}, {X, Y, Z});
   };
 
   Value *Y = B.CreateFDiv(ConstantFP::get(Ty, 1.0), D, "recip");
-  Value *Safe = WithinMagnitudes(D, MinDivisor, MaxDivisor);
+  // MinDivisor <= |d| <= MaxDivisor: one unsigned compare of the offset.
+  Value *Safe = B.CreateICmpULE(
+      B.CreateSub(MagnitudeBits(D), Bits(MinDivisor)),
+      ConstantInt::get(BitsTy, bit_cast<uint64_t>(MaxDivisor) -
+                                   bit_cast<uint64_t>(MinDivisor)));
+  // Every numerator zero or MinNumerator <= |a| <= MaxNumerator: the least
+  // of |a| - 1 (a zero wraps to the largest) and the greatest |a|.
+  Value *Least = nullptr, *Greatest = nullptr;
   SmallVector<Value *, 4> Refined;
   for (Instruction *Div : Group) {
     Value *A = Div->getOperand(0);
     Value *Q0 = B.CreateFMul(A, Y);
     Value *Q1 = FMA(FMA(B.CreateFNeg(Q0), D, A), Y, Q0);
     Value *Q = FMA(FMA(B.CreateFNeg(Q1), D, A), Y, Q1);
-    Value *Zero = B.CreateFCmpOEQ(A, ConstantFP::getZero(Ty));
-    Safe = B.CreateAnd(
-        Safe, B.CreateOr(Zero, WithinMagnitudes(Q0, MinQuotient, MaxQuotient)));
-    Refined.push_back(B.CreateSelect(Zero, Q0, Q, Div->getName() + ".refined"));
+    // q has q0's sign but for a zero a, where q0 is the signed zero a / d.
+    Refined.push_back(B.CreateBinaryIntrinsic(
+        Intrinsic::copysign, Q, Q0, nullptr, Div->getName() + ".refined"));
+    Value *Magnitude = MagnitudeBits(A);
+    Value *BelowOne = B.CreateSub(Magnitude, ConstantInt::get(BitsTy, 1));
+    Least = Least ? B.CreateBinaryIntrinsic(Intrinsic::umin, Least, BelowOne)
+                  : BelowOne;
+    Greatest =
+        Greatest ? B.CreateBinaryIntrinsic(Intrinsic::umax, Greatest, Magnitude)
+                 : Magnitude;
   }
+  Safe = B.CreateAnd(
+      Safe, B.CreateICmpUGE(
+                Least, ConstantInt::get(BitsTy,
+                                        bit_cast<uint64_t>(MinNumerator) - 1)));
+  Safe = B.CreateAnd(Safe, B.CreateICmpULE(Greatest, Bits(MaxNumerator)));
   if (Ty->isVectorTy())
     Safe = B.CreateAndReduce(Safe);
   // The masked-off lanes of a vector loop's last iteration may be poison.

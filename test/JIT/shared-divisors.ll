@@ -13,6 +13,10 @@
 ; CHECK-LABEL: define <8 x double> @normalize(
 ; CHECK: entry:
 ; CHECK: %recip = fdiv <8 x double> {{<double 1.000000e\+00.*>|splat \(double 1.000000e\+00\)}}, %len
+; CHECK: [[DBITS:%.*]] = bitcast <8 x double> %len to <8 x i64>
+; CHECK: [[DMAG:%.*]] = and <8 x i64> [[DBITS]],
+; CHECK: [[DOFF:%.*]] = sub <8 x i64> [[DMAG]],
+; CHECK: icmp ule <8 x i64> [[DOFF]],
 ; CHECK: [[Q0:%.*]] = fmul <8 x double> %x, %recip
 ; CHECK: [[NQ0:%.*]] = fneg <8 x double> [[Q0]]
 ; CHECK: [[R0:%.*]] = call <8 x double> @llvm.fma.v8f64(<8 x double> [[NQ0]], <8 x double> %len, <8 x double> %x)
@@ -20,10 +24,13 @@
 ; CHECK: [[NQ1:%.*]] = fneg <8 x double> [[Q1]]
 ; CHECK: [[R1:%.*]] = call <8 x double> @llvm.fma.v8f64(<8 x double> [[NQ1]], <8 x double> %len, <8 x double> %x)
 ; CHECK: [[Q:%.*]] = call <8 x double> @llvm.fma.v8f64(<8 x double> [[R1]], <8 x double> %recip, <8 x double> [[Q1]])
-; CHECK: [[ZERO:%.*]] = fcmp oeq <8 x double> %x, zeroinitializer
-; CHECK: %nx.refined = select <8 x i1> [[ZERO]], <8 x double> [[Q0]], <8 x double> [[Q]]
-; CHECK: %ny.refined = select
-; CHECK: %nz.refined = select
+; CHECK: %nx.refined = call <8 x double> @llvm.copysign.v8f64(<8 x double> [[Q]], <8 x double> [[Q0]])
+; CHECK: %ny.refined = call <8 x double> @llvm.copysign
+; CHECK: %nz.refined = call <8 x double> @llvm.copysign
+; CHECK: [[LEAST:%.*]] = call <8 x i64> @llvm.umin.v8i64(
+; CHECK: [[GREATEST:%.*]] = call <8 x i64> @llvm.umax.v8i64(
+; CHECK: icmp uge <8 x i64> [[LEAST]],
+; CHECK: icmp ule <8 x i64> [[GREATEST]],
 ; CHECK: [[ALL:%.*]] = call i1 @llvm.vector.reduce.and.v8i1(
 ; CHECK: %divisors.safe = freeze i1 [[ALL]]
 ; CHECK: br i1 %divisors.safe, label %entry.divided, label %entry.exact, !prof
