@@ -22,7 +22,8 @@
 ///    can exploit it differently in the original, the loader and the reader,
 ///    and no shader can trap: x / 0 and x % 0 are 0, INT_MIN / -1 is INT_MIN
 ///    and INT_MIN % -1 is 0; signed overflow wraps; shift amounts are taken
-///    modulo the width; double-to-int conversions saturate (NaN gives 0).
+///    modulo the width; double-to-int conversions saturate (NaN gives 0);
+///    fmin and fmax order -0 below +0 whatever the operands' order.
 /// 5. A final check rejects anything the analyses do not model: calls other
 ///    than pure intrinsics and the texture lookup, and stores.
 ///
@@ -244,6 +245,26 @@ Value *saturatingConversion(IRBuilder<> &B, Instruction &I) {
   return R;
 }
 
+/// I (llvm.minnum or llvm.maxnum, C's fmin and fmax) with a result that
+/// does not depend on the operands' order: the lesser or greater number,
+/// -0 below +0, a NaN only if both are. The intrinsics may return either
+/// operand when they compare equal, and the x86 backend returns whichever
+/// ended up second, so fmax(-0, +0) could differ between the original and
+/// a reader. Equal operands have equal bits but for zeros' signs, which the
+/// bits' and (maximum) or or (minimum) settle.
+Value *orderedMinMax(IRBuilder<> &B, IntrinsicInst &I) {
+  bool Max = I.getIntrinsicID() == Intrinsic::maxnum;
+  Value *A = I.getArgOperand(0), *C = I.getArgOperand(1);
+  Value *AFirst = Max ? B.CreateFCmpOGT(A, C) : B.CreateFCmpOLT(A, C);
+  Value *R = B.CreateSelect(B.CreateOr(AFirst, B.CreateFCmpUNO(C, C)), A, C);
+  Type *BitsTy = A->getType()->getWithNewType(B.getInt64Ty());
+  Value *ABits = B.CreateBitCast(A, BitsTy),
+        *CBits = B.CreateBitCast(C, BitsTy);
+  Value *Equal = B.CreateBitCast(
+      Max ? B.CreateAnd(ABits, CBits) : B.CreateOr(ABits, CBits), A->getType());
+  return B.CreateSelect(B.CreateFCmpOEQ(A, C), Equal, R, I.getName());
+}
+
 /// Step 4 on one function.
 void defineUndefinedBehaviour(Function &F) {
   SmallVector<Instruction *, 32> Work;
@@ -302,6 +323,16 @@ void defineUndefinedBehaviour(Function &F) {
       I->eraseFromParent();
       break;
     }
+    case Instruction::Call:
+      if (auto *II = dyn_cast<IntrinsicInst>(I);
+          II &&
+          (II->getIntrinsicID() == Intrinsic::maxnum ||
+           II->getIntrinsicID() == Intrinsic::minnum) &&
+          II->getType()->getScalarType()->isDoubleTy()) {
+        I->replaceAllUsesWith(orderedMinMax(B, *II));
+        I->eraseFromParent();
+      }
+      break;
     default:
       break;
     }

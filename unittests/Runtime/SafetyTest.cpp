@@ -123,6 +123,50 @@ TEST(SafetyTest, ConversionsSaturateInVectorKernels) {
   }
 }
 
+/// fmin and fmax do not depend on their operands' order: -0 is below +0
+/// and a NaN loses to a number, in both orders, in a kernel's vector body
+/// and its masked tail (37 pixels), on uniform and per-pixel operands.
+TEST(SafetyTest, MinAndMaxOfZerosAndNaNsDoNotDependOnTheOrder) {
+  const std::string Operands =
+      "  double y = x != x ? 1.0 : -x;\n"
+      "  double z = (i - 18) * 0.0, w = (18 - i) * 0.0;\n";
+  auto Bits = [](double V) { return std::signbit(V) ? "-" : "+"; };
+  for (bool Max : {true, false}) {
+    std::string F = Max ? "fmax" : "fmin";
+    auto S = shaderWith(Operands + "  SetPixelColor(j, i, vec(" + F +
+                        "(x, y), " + F + "(y, x), " + F + "(z, w)), dib);");
+    ASSERT_TRUE(S);
+    KernelConfig C;
+    C.DoubleOutput = true;
+    auto K = compileOriginal(*S, C);
+    ASSERT_TRUE(K) << K.message();
+    PixelSpan Span = rowOfPixels(37);
+    for (double X : {0.0, -0.0, 2.0, std::nan("")}) {
+      SCOPED_TRACE(F + "(x, -x) at x = " + std::to_string(X) + Bits(X));
+      ColourPlanes Out;
+      ASSERT_TRUE(
+          (*K)->run(Span, makeUniforms(ObjectGeometry(), {0, 0, X}), Out));
+      double Y = std::isnan(X) ? 1.0 : -X;
+      // The greater or lesser number, zeros ordered by sign.
+      double Want = std::isnan(X) ? 1.0
+                    : X == 0      ? (Max ? 0.0 : -0.0)
+                    : Max         ? std::max(X, Y)
+                                  : std::min(X, Y);
+      for (int P = 0; P < 37; ++P) {
+        EXPECT_EQ(Out.R[P], Want) << "pixel " << P;
+        EXPECT_EQ(Out.G[P], Want) << "pixel " << P;
+        EXPECT_EQ(std::signbit(Out.R[P]), std::signbit(Want)) << "pixel " << P;
+        EXPECT_EQ(std::signbit(Out.G[P]), std::signbit(Want)) << "pixel " << P;
+        // z and w are zeros of opposite signs but at pixel 18 (both +0).
+        bool Negative = !Max && P != 18;
+        EXPECT_EQ(Out.B[P], 0.0) << "pixel " << P;
+        EXPECT_EQ(std::signbit(Out.B[P]), Negative)
+            << "pixel " << P << ": " << Bits(Out.B[P]) << "0";
+      }
+    }
+  }
+}
+
 TEST(SafetyTest, EndlessLoopIsStoppedAndReported) {
   auto S = shaderWith("  double t = 0;\n"
                       "  while (x > 0)\n"

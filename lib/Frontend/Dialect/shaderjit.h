@@ -54,7 +54,8 @@ __attribute__((const)) double sj_texture_lookup(double handle, double s,
                                                 double t, int channel);
 
 /* Math: the C library's names. The exact ones (sqrt, floor, ceil, fabs,
- * fmod, fmin, fmax) compile to LLVM's intrinsics and instructions. */
+ * fmod, fmin, fmax) compile to LLVM's intrinsics and instructions; fmin
+ * and fmax order -0 below +0 (docs/dialect.md). */
 double sqrt(double);
 double floor(double);
 double ceil(double);
