@@ -22,7 +22,8 @@ constexpr const char *ReaderKernelName = "sj.reader.kernel";
 class JITSpecialization : public Specialization {
 public:
   /// Code holds the loader then the reader kernel, or only the reader when
-  /// HasLoader is false (an unspecialized fallback).
+  /// HasLoader is false (an unspecialized fallback, or a reader that is the
+  /// original, whose code it may share with the original kernel).
   JITSpecialization(std::shared_ptr<const CompiledModule> Code,
                     SpecializationInfo I, bool Double, bool HasLoader)
       : Code(std::move(Code)), Info(std::move(I)), Double(Double),

@@ -154,17 +154,18 @@ TEST(FrontendTest, CanonicalFormIsScalarSSAWithPureCallsOnly) {
       F->getAttributes().hasParamAttr(shadeabi::ArgEye, shadeabi::PixelAttr));
   // pow is shaderjit's own library, inlined: what remains of calls are the
   // exact intrinsics (sqrt, fabs, floor, ...; fma in the library's exact
-  // products on FMA hosts), never a transcendental one, and no saturating
+  // products on FMA hosts), never a transcendental one, no saturating
   // conversion (they are compares, selects and a plain conversion, which
-  // vectorize).
+  // vectorize), and no minnum or maxnum (fmin and fmax are compares and
+  // selects that order the zeros).
   for (llvm::Instruction &I : llvm::instructions(*F)) {
     EXPECT_FALSE(llvm::isa<llvm::AllocaInst>(I)) << "not promoted to SSA";
     EXPECT_FALSE(llvm::isa<llvm::StoreInst>(I));
     if (auto *II = llvm::dyn_cast<llvm::IntrinsicInst>(&I)) {
       namespace In = llvm::Intrinsic;
-      static const In::ID Exact[] = {
-          In::sqrt, In::fabs,   In::floor,  In::ceil,     In::trunc,
-          In::rint, In::minnum, In::maxnum, In::copysign, In::fma};
+      static const In::ID Exact[] = {In::sqrt,     In::fabs,  In::floor,
+                                     In::ceil,     In::trunc, In::rint,
+                                     In::copysign, In::fma};
       EXPECT_TRUE(llvm::is_contained(Exact, II->getIntrinsicID()))
           << "not an exact intrinsic: "
           << II->getCalledFunction()->getName().str();

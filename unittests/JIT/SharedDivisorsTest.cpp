@@ -14,6 +14,7 @@
 #include "JIT/SharedDivisors.h"
 #include "JIT/JIT.h"
 
+#include "llvm/ADT/bit.h"
 #include "llvm/AsmParser/Parser.h"
 #include "llvm/IR/InstIterator.h"
 #include "llvm/IR/Instructions.h"
@@ -24,7 +25,6 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 
@@ -79,22 +79,11 @@ std::unique_ptr<Module> parse(const std::string &IR, LLVMContext &Ctx) {
   return M;
 }
 
-double fromBits(uint64_t U) {
-  double D;
-  std::memcpy(&D, &U, 8);
-  return D;
-}
-uint64_t toBits(double D) {
-  uint64_t U;
-  std::memcpy(&U, &D, 8);
-  return U;
-}
-
 /// A double with a random significand and sign and an exponent in
 /// [MinExp, MaxExp].
 double randomDouble(std::mt19937_64 &Rng, int MinExp, int MaxExp) {
   uint64_t Exp = uint64_t(1023 + MinExp + int(Rng() % (MaxExp - MinExp + 1)));
-  return fromBits((Rng() & 0x800fffffffffffffULL) | (Exp << 52));
+  return bit_cast<double>((Rng() & 0x800fffffffffffffULL) | (Exp << 52));
 }
 
 /// Numerators and divisors: one of several kinds per lane, so that some
@@ -128,7 +117,8 @@ Operands operands(size_t N, unsigned Width) {
     for (size_t L = V; L < V + Width; ++L) {
       double D = randomDouble(Rng, -8, 8);
       if (Kind == 1)
-        D = fromBits(toBits(D) | 0x000fffffffffffffULL); // all ones
+        D = bit_cast<double>(bit_cast<uint64_t>(D) |
+                             0x000fffffffffffffULL); // all ones
       if (Kind == 2)
         D = randomDouble(Rng, -300, 300);
       double Q[3];
@@ -206,7 +196,8 @@ TEST_P(SharedDivisorsTest, RefinedQuotientsAreTheDivisionsBits) {
     for (int J = 0; J < 3; ++J) {
       double Want = *Num[J] / O.D[K];
       double Got = Out[(3 * V + J) * Width + L];
-      if (toBits(Got) != toBits(Want) && ++Mismatches <= 5)
+      if (bit_cast<uint64_t>(Got) != bit_cast<uint64_t>(Want) &&
+          ++Mismatches <= 5)
         ADD_FAILURE() << std::hexfloat << *Num[J] << " / " << O.D[K] << ": got "
                       << Got << ", want " << Want;
     }

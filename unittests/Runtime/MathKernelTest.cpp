@@ -342,12 +342,8 @@ TEST(MathKernelSplitTest, ExactProductsFusedOrSplitGiveTheSameImages) {
     if (hostFusesExactProducts())
       EXPECT_NE(Hash[0], Hash[1]) << "an FMA host compiles the fused form";
     for (int Kernel = 0; Kernel < 2; ++Kernel)
-      for (std::vector<double> ColourPlanes::*Plane :
-           {&ColourPlanes::R, &ColourPlanes::G, &ColourPlanes::B})
-        EXPECT_EQ(std::memcmp((Out[0][Kernel].*Plane).data(),
-                              (Out[1][Kernel].*Plane).data(), Floor.size() * 8),
-                  0)
-            << (Kernel ? "loader and reader" : "original");
+      EXPECT_TRUE(comparePlanes(Out[0][Kernel], Out[1][Kernel]).exact())
+          << (Kernel ? "loader and reader" : "original");
   }
 }
 

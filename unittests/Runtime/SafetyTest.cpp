@@ -39,15 +39,23 @@ PixelSpan rowOfPixels(int N) {
   return Span;
 }
 
-/// The colour the unspecialized shader gives on one pixel.
-std::array<double, 3> shadeOne(const Shader &S, double A, double B, double X) {
+/// S's unspecialized kernel writing doubles; null (and a test failure) if
+/// it does not compile.
+std::shared_ptr<const OriginalKernel> doubleOriginal(const Shader &S) {
   KernelConfig C;
   C.DoubleOutput = true;
   auto K = compileOriginal(S, C);
   EXPECT_TRUE(K) << K.message();
+  return K ? *K : nullptr;
+}
+
+/// The colour the unspecialized shader gives on one pixel.
+std::array<double, 3> shadeOne(const Shader &S, double A, double B, double X) {
+  auto K = doubleOriginal(S);
   PixelSpan Span = rowOfPixels(1);
   ColourPlanes Out;
-  EXPECT_TRUE((*K)->run(Span, makeUniforms(ObjectGeometry(), {A, B, X}), Out));
+  EXPECT_TRUE(K &&
+              K->run(Span, makeUniforms(ObjectGeometry(), {A, B, X}), Out));
   return {Out.R[0], Out.G[0], Out.B[0]};
 }
 
@@ -102,18 +110,15 @@ TEST(SafetyTest, ConversionsSaturateInVectorKernels) {
                       "  SetPixelColor(j, i, vec((int)y, (int)(y * 4.0), "
                       "(int)(-y)), dib);");
   ASSERT_TRUE(S);
-  KernelConfig C;
-  C.DoubleOutput = true;
-  auto K = compileOriginal(*S, C);
-  ASSERT_TRUE(K) << K.message();
+  auto K = doubleOriginal(*S);
+  ASSERT_TRUE(K);
   PixelSpan Span = rowOfPixels(37);
   for (double X :
        {0.3, -0.3, 2147483647.0, 2147483648.0, -2147483648.0, -2147483649.0,
         536870911.5, 1e300, -1e300, HUGE_VAL, -HUGE_VAL, std::nan("")}) {
     SCOPED_TRACE("x = " + std::to_string(X));
     ColourPlanes Out;
-    ASSERT_TRUE(
-        (*K)->run(Span, makeUniforms(ObjectGeometry(), {0, 0, X}), Out));
+    ASSERT_TRUE(K->run(Span, makeUniforms(ObjectGeometry(), {0, 0, X}), Out));
     for (int P = 0; P < 37; ++P) {
       double V = X + (P - 18) * 0.25;
       EXPECT_EQ(Out.R[P], saturated(V)) << "pixel " << P;
@@ -136,16 +141,13 @@ TEST(SafetyTest, MinAndMaxOfZerosAndNaNsDoNotDependOnTheOrder) {
     auto S = shaderWith(Operands + "  SetPixelColor(j, i, vec(" + F +
                         "(x, y), " + F + "(y, x), " + F + "(z, w)), dib);");
     ASSERT_TRUE(S);
-    KernelConfig C;
-    C.DoubleOutput = true;
-    auto K = compileOriginal(*S, C);
-    ASSERT_TRUE(K) << K.message();
+    auto K = doubleOriginal(*S);
+    ASSERT_TRUE(K);
     PixelSpan Span = rowOfPixels(37);
     for (double X : {0.0, -0.0, 2.0, std::nan("")}) {
       SCOPED_TRACE(F + "(x, -x) at x = " + std::to_string(X) + Bits(X));
       ColourPlanes Out;
-      ASSERT_TRUE(
-          (*K)->run(Span, makeUniforms(ObjectGeometry(), {0, 0, X}), Out));
+      ASSERT_TRUE(K->run(Span, makeUniforms(ObjectGeometry(), {0, 0, X}), Out));
       double Y = std::isnan(X) ? 1.0 : -X;
       // The greater or lesser number, zeros ordered by sign.
       double Want = std::isnan(X) ? 1.0
