@@ -44,17 +44,24 @@ struct KernelOptions {
   bool Strips = true;
   /// The kernel's "prefer-vector-width" in bits; 0 leaves the target's.
   unsigned VectorBits = 0;
-  /// Vector iterations interleaved per vectorized loop: 0 for 2 in the
-  /// pixel loops of originals and readers with at least
-  /// HeavyLoopArithmetic floating-point operations per pixel and LLVM's
-  /// own choice in the others, 1 for LLVM's choice everywhere, N for N in
-  /// every pixel and lane loop.
+  /// Vector iterations interleaved per vectorized loop: 0 for the kernel
+  /// builder's choice (in originals and readers, HeavyPixelLoopInterleave
+  /// in pixel loops and HeavyLaneLoopInterleave in lane loops with at
+  /// least HeavyLoopArithmetic floating-point operations per pixel;
+  /// LLVM's own choice in the others), 1 for LLVM's choice everywhere, N
+  /// for N in every pixel and lane loop.
   unsigned Interleave = 0;
 };
 
-/// The floating-point operations per pixel from which a vectorized loop
-/// interleaves two vector iterations (KernelOptions::Interleave 0).
+/// The floating-point operations per pixel from which a vectorized loop of
+/// an original or a reader interleaves vector iterations
+/// (KernelOptions::Interleave 0): four in a pixel loop, two in a lane loop
+/// of a strip, whose 64 pixels are two iterations of four 8-lane vectors
+/// and whose larger code (the noise routine, inlined several times) costs
+/// more compile time than four iterations gain over two.
 constexpr unsigned HeavyLoopArithmetic = 32;
+constexpr unsigned HeavyPixelLoopInterleave = 4;
+constexpr unsigned HeavyLaneLoopInterleave = 2;
 
 /// Wraps Body, a function with the shade signature (ShadeABI.h) followed,
 /// for loaders and readers, by (ptr %Planes, i64 %Index), into a kernel

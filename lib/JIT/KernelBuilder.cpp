@@ -26,7 +26,7 @@
 ///    pixel loop walks strips of pixels so that the work inside the loop
 ///    vectorizes too (PixelStrips.h).
 /// 7. A vectorized loop whose pixel work is a long chain of arithmetic
-///    interleaves two vector iterations (KernelOptions::Interleave).
+///    interleaves vector iterations (KernelOptions::Interleave).
 ///
 //===----------------------------------------------------------------------===//
 
@@ -161,11 +161,11 @@ unsigned countArithmetic(const Loop &L) {
 /// Step 7. One pixel's work in a shader that inlines pow is a chain of a
 /// few hundred dependent operations, longer than the processor's
 /// reordering window holds, so one vector iteration hardly overlaps the
-/// next; two interleaved iterations give it independent work. LLVM itself
+/// next; interleaved iterations give it independent work. LLVM itself
 /// interleaves only small loops. The choice (Interleave 0) leaves LLVM's
-/// in memory-bound loops, in lane loops (at most StripWidth pixels, so
-/// little to overlap) and in loaders (run once per selection, where the
-/// larger code would cost more compile time than it saves).
+/// in memory-bound loops and in loaders (run once per selection, where the
+/// larger code would cost more compile time than it saves), and takes
+/// fewer iterations in lane loops than in pixel loops (JIT.h).
 void setInterleaving(Function &F, KernelKind Kind, const PixelStrips &Strips,
                      unsigned Interleave) {
   if (Interleave == 1 || (!Interleave && Kind == KernelKind::Loader))
@@ -180,11 +180,10 @@ void setInterleaving(Function &F, KernelKind Kind, const PixelStrips &Strips,
         !findOptionMDForLoopID(ID, "llvm.loop.vectorize.predicate.enable"))
       continue;
     unsigned Count = Interleave;
-    if (!Count)
-      Count = !Strips.LaneLoops.contains(L->getHeader()) &&
-                      countArithmetic(*L) >= HeavyLoopArithmetic
-                  ? 2
-                  : 1;
+    if (!Count && countArithmetic(*L) >= HeavyLoopArithmetic)
+      Count = Strips.LaneLoops.contains(L->getHeader())
+                  ? HeavyLaneLoopInterleave
+                  : HeavyPixelLoopInterleave;
     if (Count < 2)
       continue;
     SmallVector<Metadata *, 4> Ops = {nullptr};

@@ -183,7 +183,7 @@ std::string Engine::cacheKey(const Shader &S,
   std::vector<std::string> Sorted = Params;
   std::sort(Sorted.begin(), Sorted.end());
   Sorted.erase(std::unique(Sorted.begin(), Sorted.end()), Sorted.end());
-  std::string Key = "shaderjit-kernels-4|" + S.irHash() + "|";
+  std::string Key = "shaderjit-kernels-5|" + S.irHash() + "|";
   for (const std::string &N : Sorted)
     Key += N + ",";
   Key += Config.Fast ? "|fast" : "|exact";

@@ -440,8 +440,9 @@ std::vector<Variant> variants() {
   Interleave.Key = "interleave";
   Interleave.Section = "Interleaving";
   Interleave.Intro =
-      "The default, two vector iterations interleaved in the pixel loops of "
-      "originals and readers with a long chain of arithmetic per pixel, "
+      "The default, four vector iterations interleaved in the pixel loops "
+      "and two in the lane loops of strips of originals and readers with a "
+      "long chain of arithmetic per pixel, "
       "against LLVM's own choice everywhere (KernelConfig::Interleave 1). "
       "Kernels with little arithmetic compile the same both ways: their "
       "rows show how much two timings of one kernel differ.";

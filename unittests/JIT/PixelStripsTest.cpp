@@ -197,11 +197,12 @@ TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
 }
 
 /// Phong's pixel work (pow inlined) is a long chain of arithmetic: its
-/// pixel loop interleaves two vector iterations, which shows after
-/// optimization as two masked stores per colour channel. A shader with
-/// little arithmetic, and the lane loops of strips, keep LLVM's choice
-/// unless a count is asked for.
-TEST(PixelStripsTest, PixelLoopsWithLongArithmeticInterleaveTwoIterations) {
+/// pixel loop interleaves four vector iterations, which shows after
+/// optimization as four masked stores per colour channel. Texture's lane
+/// loops with the noise routine interleave two; a shader with little
+/// arithmetic, and Texture's other lane loops, keep LLVM's choice unless a
+/// count is asked for.
+TEST(PixelStripsTest, LoopsWithLongArithmeticInterleave) {
   auto Phong = shader("phong"), Texture = shader("texture");
   auto Light = shaderWithA(
       "Light",
@@ -210,25 +211,31 @@ TEST(PixelStripsTest, PixelLoopsWithLongArithmeticInterleaveTwoIterations) {
   KernelOptions Default, LLVMChoice, Three;
   LLVMChoice.Interleave = 1;
   Three.Interleave = 3;
-  EXPECT_EQ(interleaveCounts(*Phong, Default), std::vector<unsigned>{2});
+  EXPECT_EQ(interleaveCounts(*Phong, Default),
+            std::vector<unsigned>{HeavyPixelLoopInterleave});
   EXPECT_EQ(interleaveCounts(*Phong, LLVMChoice), std::vector<unsigned>{1});
   EXPECT_EQ(interleaveCounts(**Light, Default), std::vector<unsigned>{1});
   EXPECT_EQ(interleaveCounts(**Light, Three), std::vector<unsigned>{3});
 
-  // Texture: the strip loop is not innermost; its lane loops take a count
-  // only when asked.
+  // Texture: the strip loop is not innermost; its lane loops take
+  // HeavyLaneLoopInterleave where they compute noise, LLVM's choice in the
+  // others, and a count asked for in all.
   std::vector<unsigned> Lanes = interleaveCounts(*Texture, Default),
                         Asked = interleaveCounts(*Texture, Three);
   ASSERT_GE(Lanes.size(), 4u);
-  EXPECT_EQ(std::count(Lanes.begin(), Lanes.end(), 1u), long(Lanes.size()));
+  long Heavy = std::count(Lanes.begin(), Lanes.end(), HeavyLaneLoopInterleave);
+  EXPECT_GE(Heavy, 1);
+  EXPECT_GE(std::count(Lanes.begin(), Lanes.end(), 1u), 1);
+  EXPECT_EQ(Heavy + std::count(Lanes.begin(), Lanes.end(), 1u),
+            long(Lanes.size()));
   EXPECT_EQ(std::count(Asked.begin(), Asked.end(), 3u), long(Asked.size()) - 1);
 
   unsigned LaneLoops = 0;
-  DenseMap<Intrinsic::ID, unsigned> Two, One;
-  EXPECT_EQ(vectorizedLoops(*Phong, Default, LaneLoops, nullptr, &Two), 1u);
+  DenseMap<Intrinsic::ID, unsigned> Four, One;
+  EXPECT_EQ(vectorizedLoops(*Phong, Default, LaneLoops, nullptr, &Four), 1u);
   EXPECT_EQ(vectorizedLoops(*Phong, LLVMChoice, LaneLoops, nullptr, &One), 1u);
   EXPECT_EQ(One[Intrinsic::masked_store], 3u);
-  EXPECT_EQ(Two[Intrinsic::masked_store], 6u);
+  EXPECT_EQ(Four[Intrinsic::masked_store], 3u * HeavyPixelLoopInterleave);
 }
 
 /// The dialect's saturating double-to-int conversions (noise's lattice
