@@ -31,9 +31,12 @@
 ///    reader uses it too (the paper's footnote 1).
 /// 5. A cached value that is one cheap operation (no division) of a single
 ///    varying operand and uniforms is recomputed instead when that operand
-///    is cached anyway, or when two or more such values share it: one slot
-///    instead of several, for one operation each (Phong on red caches
-///    kd*diffuse + ambient + ks*specular once, not times green and blue).
+///    is cached anyway, or when it takes fewer bytes than all such values
+///    that share it (cacheElementBytes): one slot instead of several, for
+///    one operation each (Phong on red caches kd*diffuse + ambient +
+///    ks*specular once, not times green and blue; a select between
+///    constants on a boolean caches the boolean's byte). Two comparisons of
+///    a double stay cached, as two one-byte booleans, not the double.
 ///    More generally, a cached value that a few cheap operations
 ///    (MaxRecomputeOps) compute from what the reader has anyway (cached or
 ///    recomputed values, uniforms, constants) is recomputed: its slot goes
@@ -54,6 +57,7 @@
 #include "llvm/IR/Dominators.h"
 #include "llvm/IR/InstIterator.h"
 #include "llvm/IR/Instructions.h"
+#include "llvm/IR/Module.h"
 #include "llvm/Support/raw_ostream.h"
 
 using namespace llvm;
@@ -74,6 +78,15 @@ const char *cacheClassName(CacheClass C) {
     return "dynamic";
   }
   return "?";
+}
+
+Type *cacheStorageType(Type *T) {
+  return T->isIntegerTy(1) ? Type::getInt8Ty(T->getContext()) : T;
+}
+
+unsigned cacheElementBytes(const Instruction &V) {
+  return unsigned(V.getModule()->getDataLayout().getTypeStoreSize(
+      cacheStorageType(V.getType())));
 }
 
 namespace {
@@ -359,7 +372,8 @@ void Classifier::run() {
       markLive(&I);
   drain();
   // Step 5: cache an operand instead of the cheap values derived from it
-  // when that saves slots: it is cached anyway, or several derive from it.
+  // when that saves bytes: it is cached anyway, or it is smaller than they
+  // are together.
   bool Changed = true;
   while (Changed) {
     Changed = false;
@@ -368,7 +382,11 @@ void Classifier::run() {
       if (Instruction *A = singleVaryingOperand(X))
         ByOperand[A].push_back(X);
     for (auto &[A, Xs] : ByOperand) {
-      if (!Cache.contains(A) && (Xs.size() < 2 || cannotCache(A)))
+      unsigned XBytes = 0;
+      for (Instruction *X : Xs)
+        XBytes += cacheElementBytes(*X);
+      if (!Cache.contains(A) &&
+          (XBytes <= cacheElementBytes(*A) || cannotCache(A)))
         continue;
       for (Instruction *X : Xs) {
         Cache.remove(X);

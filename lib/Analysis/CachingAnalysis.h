@@ -33,6 +33,12 @@ enum class CacheClass { Static, Cache, Uniform, Dynamic };
 
 const char *cacheClassName(CacheClass C);
 
+/// The in-memory element type of a cached value of type T: a boolean is
+/// stored as one byte (i8), everything else as itself.
+llvm::Type *cacheStorageType(llvm::Type *T);
+/// The bytes per pixel one cached value V takes.
+unsigned cacheElementBytes(const llvm::Instruction &V);
+
 class CachingInfo {
 public:
   CacheClass classify(const llvm::Instruction *I) const;

@@ -45,23 +45,25 @@ struct KernelOptions {
   /// The kernel's "prefer-vector-width" in bits; 0 leaves the target's.
   unsigned VectorBits = 0;
   /// Vector iterations interleaved per vectorized loop: 0 for the kernel
-  /// builder's choice (in originals and readers, HeavyPixelLoopInterleave
-  /// in pixel loops and HeavyLaneLoopInterleave in lane loops with at
-  /// least HeavyLoopArithmetic floating-point operations per pixel;
-  /// LLVM's own choice in the others), 1 for LLVM's choice everywhere, N
-  /// for N in every pixel and lane loop.
+  /// builder's choice (chooseInterleave), 1 for LLVM's choice everywhere,
+  /// N for N in every pixel and lane loop.
   unsigned Interleave = 0;
 };
 
-/// The floating-point operations per pixel from which a vectorized loop of
-/// an original or a reader interleaves vector iterations
-/// (KernelOptions::Interleave 0): four in a pixel loop, two in a lane loop
-/// of a strip, whose 64 pixels are two iterations of four 8-lane vectors
-/// and whose larger code (the noise routine, inlined several times) costs
-/// more compile time than four iterations gain over two.
+/// The floating-point operations per pixel from which a vectorized loop
+/// interleaves vector iterations (KernelOptions::Interleave 0).
 constexpr unsigned HeavyLoopArithmetic = 32;
-constexpr unsigned HeavyPixelLoopInterleave = 4;
-constexpr unsigned HeavyLaneLoopInterleave = 2;
+/// The most floating-point operations per pixel with which a reader's
+/// pixel loop interleaves four iterations rather than two.
+constexpr unsigned ReaderFourIterationsArithmetic = 64;
+
+/// The kernel builder's interleave count for a vectorized loop of a kernel
+/// of kind Kind with Arithmetic floating-point operations per pixel: 1
+/// (LLVM's choice) below HeavyLoopArithmetic; otherwise, in a pixel loop,
+/// 4 in an original, 4 or 2 in a reader (by
+/// ReaderFourIterationsArithmetic) and 2 in a loader, and in a lane loop
+/// of a strip 2, or 1 in a loader.
+unsigned chooseInterleave(KernelKind Kind, bool LaneLoop, unsigned Arithmetic);
 
 /// Wraps Body, a function with the shade signature (ShadeABI.h) followed,
 /// for loaders and readers, by (ptr %Planes, i64 %Index), into a kernel

@@ -158,17 +158,41 @@ unsigned countArithmetic(const Loop &L) {
   return N;
 }
 
-/// Step 7. One pixel's work in a shader that inlines pow is a chain of a
-/// few hundred dependent operations, longer than the processor's
-/// reordering window holds, so one vector iteration hardly overlaps the
-/// next; interleaved iterations give it independent work. LLVM itself
-/// interleaves only small loops. The choice (Interleave 0) leaves LLVM's
-/// in memory-bound loops and in loaders (run once per selection, where the
-/// larger code would cost more compile time than it saves), and takes
-/// fewer iterations in lane loops than in pixel loops (JIT.h).
+} // namespace
+
+/// One pixel's work in a shader that inlines pow is a chain of a few
+/// hundred dependent operations, longer than the processor's reordering
+/// window holds, so one vector iteration hardly overlaps the next;
+/// interleaved iterations give it independent work, and LLVM itself
+/// interleaves only small loops. Each copy of the body costs compile time
+/// too, so the count falls where a kernel is compiled more often than it
+/// runs long: an original is compiled once per shader, a loader and a
+/// reader on every cold specialization (where a reader with a long body,
+/// such as Phong's light readers, would outgrow the compile budget at
+/// four), and a loader runs once per selection. A lane loop runs at most
+/// 64 pixels, two iterations of four 8-lane vectors, so it takes two.
+unsigned chooseInterleave(KernelKind Kind, bool LaneLoop, unsigned Arithmetic) {
+  if (Arithmetic < HeavyLoopArithmetic)
+    return 1;
+  if (LaneLoop)
+    return Kind == KernelKind::Loader ? 1 : 2;
+  switch (Kind) {
+  case KernelKind::Original:
+    return 4;
+  case KernelKind::Reader:
+    return Arithmetic <= ReaderFourIterationsArithmetic ? 4 : 2;
+  case KernelKind::Loader:
+    return 2;
+  }
+  return 1;
+}
+
+namespace {
+
+/// Step 7: the interleave count of every pixel and lane loop.
 void setInterleaving(Function &F, KernelKind Kind, const PixelStrips &Strips,
                      unsigned Interleave) {
-  if (Interleave == 1 || (!Interleave && Kind == KernelKind::Loader))
+  if (Interleave == 1)
     return;
   DominatorTree DT(F);
   LoopInfo LI(DT);
@@ -180,10 +204,9 @@ void setInterleaving(Function &F, KernelKind Kind, const PixelStrips &Strips,
         !findOptionMDForLoopID(ID, "llvm.loop.vectorize.predicate.enable"))
       continue;
     unsigned Count = Interleave;
-    if (!Count && countArithmetic(*L) >= HeavyLoopArithmetic)
-      Count = Strips.LaneLoops.contains(L->getHeader())
-                  ? HeavyLaneLoopInterleave
-                  : HeavyPixelLoopInterleave;
+    if (!Count)
+      Count = chooseInterleave(Kind, Strips.LaneLoops.contains(L->getHeader()),
+                               countArithmetic(*L));
     if (Count < 2)
       continue;
     SmallVector<Metadata *, 4> Ops = {nullptr};

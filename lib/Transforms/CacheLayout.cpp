@@ -1,8 +1,8 @@
 //===- CacheLayout.cpp - Per-pixel cache slots ----------------------------===//
 ///
 /// \file
-/// 1. Each cached value needs ElemBytes = the store size of its type, with
-///    booleans widened to one byte.
+/// 1. Each cached value needs ElemBytes = cacheElementBytes: the store size
+///    of its type, with booleans widened to one byte.
 /// 2. Two values interfere unless their store blocks differ and neither can
 ///    reach the other in the CFG: then no execution stores both, and the
 ///    reader, which loads on the loader's paths, never needs both.
@@ -22,12 +22,6 @@
 using namespace llvm;
 
 namespace shaderjit {
-
-Type *CacheLayout::storageType(Type *T) {
-  if (T->isIntegerTy(1))
-    return Type::getInt8Ty(T->getContext());
-  return T;
-}
 
 unsigned CacheLayout::bytesPerPixel() const {
   unsigned N = 0;
@@ -55,11 +49,7 @@ CacheLayout computeCacheLayout(const CachingInfo &CI) {
                                         CI.cacheValues().end());
   if (Values.empty())
     return L;
-  const DataLayout &DL = Values.front()->getModule()->getDataLayout();
-  auto Bytes = [&](Instruction *V) {
-    return unsigned(
-        DL.getTypeStoreSize(CacheLayout::storageType(V->getType())));
-  };
+  auto Bytes = [](Instruction *V) { return cacheElementBytes(*V); };
   std::stable_sort(Values.begin(), Values.end(),
                    [&](auto *A, auto *B) { return Bytes(A) > Bytes(B); });
   auto Exclusive = [&](Instruction *A, Instruction *B) {

@@ -33,8 +33,6 @@ struct CacheLayout {
   llvm::DenseMap<const llvm::Instruction *, unsigned> PlaneOf;
 
   unsigned bytesPerPixel() const;
-  /// The in-memory element type of a cached value's type (i1 becomes i8).
-  static llvm::Type *storageType(llvm::Type *T);
   void print(llvm::raw_ostream &OS) const;
 };
 

@@ -230,7 +230,7 @@ Expected<Function *> buildLoader(Function &F, const CachingInfo &CI,
   IRBuilder<> B(F.getContext());
   for (Instruction *V : CI.cacheValues()) {
     unsigned Plane = Layout.PlaneOf.lookup(V);
-    Type *Elem = CacheLayout::storageType(V->getType());
+    Type *Elem = cacheStorageType(V->getType());
     Value *Stored;
     if (CI.isSpeculated(V)) {
       BasicBlock *Anchor = C.get(CI.storeBlock(V));
@@ -292,7 +292,7 @@ Expected<Function *> buildReader(Function &F, const CachingInfo &CI,
   for (Instruction *V : CI.cacheValues()) {
     Instruction *VC = C.get(V);
     unsigned Plane = Layout.PlaneOf.lookup(V);
-    Type *Elem = CacheLayout::storageType(V->getType());
+    Type *Elem = cacheStorageType(V->getType());
     if (isa<PHINode>(VC))
       B.SetInsertPoint(VC->getParent(), VC->getParent()->getFirstInsertionPt());
     else

@@ -196,10 +196,29 @@ TEST(PixelStripsTest, KernelsWithUniformLoopsVectorizeInStrips) {
   }
 }
 
-/// Phong's pixel work (pow inlined) is a long chain of arithmetic: its
-/// pixel loop interleaves four vector iterations, which shows after
-/// optimization as four masked stores per colour channel. Texture's lane
-/// loops with the noise routine interleave two; a shader with little
+/// The kernel builder's counts by kind, loop and arithmetic per pixel.
+TEST(PixelStripsTest, InterleaveCountsFollowTheKernelsCompileBudget) {
+  const unsigned Heavy = HeavyLoopArithmetic,
+                 Long = ReaderFourIterationsArithmetic + 1;
+  for (KernelKind K :
+       {KernelKind::Original, KernelKind::Loader, KernelKind::Reader})
+    for (bool Lane : {false, true})
+      EXPECT_EQ(chooseInterleave(K, Lane, Heavy - 1), 1u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Original, false, Heavy), 4u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Original, false, Long), 4u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Reader, false, Heavy), 4u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Reader, false, Long - 1), 4u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Reader, false, Long), 2u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Loader, false, Long), 2u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Original, true, Long), 2u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Reader, true, Long), 2u);
+  EXPECT_EQ(chooseInterleave(KernelKind::Loader, true, Long), 1u);
+}
+
+/// Phong's pixel work (pow inlined) is a long chain of arithmetic: the
+/// original's pixel loop interleaves four vector iterations, which shows
+/// after optimization as four masked stores per colour channel. Texture's
+/// lane loops with the noise routine interleave two; a shader with little
 /// arithmetic, and Texture's other lane loops, keep LLVM's choice unless a
 /// count is asked for.
 TEST(PixelStripsTest, LoopsWithLongArithmeticInterleave) {
@@ -211,19 +230,18 @@ TEST(PixelStripsTest, LoopsWithLongArithmeticInterleave) {
   KernelOptions Default, LLVMChoice, Three;
   LLVMChoice.Interleave = 1;
   Three.Interleave = 3;
-  EXPECT_EQ(interleaveCounts(*Phong, Default),
-            std::vector<unsigned>{HeavyPixelLoopInterleave});
+  EXPECT_EQ(interleaveCounts(*Phong, Default), std::vector<unsigned>{4});
   EXPECT_EQ(interleaveCounts(*Phong, LLVMChoice), std::vector<unsigned>{1});
   EXPECT_EQ(interleaveCounts(**Light, Default), std::vector<unsigned>{1});
   EXPECT_EQ(interleaveCounts(**Light, Three), std::vector<unsigned>{3});
 
   // Texture: the strip loop is not innermost; its lane loops take
-  // HeavyLaneLoopInterleave where they compute noise, LLVM's choice in the
+  // 2u where they compute noise, LLVM's choice in the
   // others, and a count asked for in all.
   std::vector<unsigned> Lanes = interleaveCounts(*Texture, Default),
                         Asked = interleaveCounts(*Texture, Three);
   ASSERT_GE(Lanes.size(), 4u);
-  long Heavy = std::count(Lanes.begin(), Lanes.end(), HeavyLaneLoopInterleave);
+  long Heavy = std::count(Lanes.begin(), Lanes.end(), 2u);
   EXPECT_GE(Heavy, 1);
   EXPECT_GE(std::count(Lanes.begin(), Lanes.end(), 1u), 1);
   EXPECT_EQ(Heavy + std::count(Lanes.begin(), Lanes.end(), 1u),
@@ -235,7 +253,7 @@ TEST(PixelStripsTest, LoopsWithLongArithmeticInterleave) {
   EXPECT_EQ(vectorizedLoops(*Phong, Default, LaneLoops, nullptr, &Four), 1u);
   EXPECT_EQ(vectorizedLoops(*Phong, LLVMChoice, LaneLoops, nullptr, &One), 1u);
   EXPECT_EQ(One[Intrinsic::masked_store], 3u);
-  EXPECT_EQ(Four[Intrinsic::masked_store], 3u * HeavyPixelLoopInterleave);
+  EXPECT_EQ(Four[Intrinsic::masked_store], 12u);
 }
 
 /// The dialect's saturating double-to-int conversions (noise's lattice

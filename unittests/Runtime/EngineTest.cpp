@@ -75,9 +75,9 @@ TEST(EngineTest, DiskCacheServesAnotherEngine) {
   ASSERT_TRUE(Sp) << Sp.message();
   EXPECT_EQ(B.stats().DiskHits, 1u);
   EXPECT_EQ(B.stats().Compiles, 0u);
-  // n_dot_h, kd*diffuse + ambient, and the logarithm of n_dot_h inside pow
-  // as a double-double.
-  EXPECT_EQ((*Sp)->info().BytesPerPixel, 32u);
+  // kd*diffuse + ambient, the logarithm of n_dot_h inside pow as a
+  // double-double, and two tests of n_dot_h as booleans.
+  EXPECT_EQ((*Sp)->info().BytesPerPixel, 26u);
   EXPECT_EQ(runSpecular(**Sp, 42), Want);
 }
 

@@ -295,9 +295,10 @@ TEST(MathKernelSplitTest, PhongSpecularReaderCallsNoPow) {
        At = Info.ReaderIR.find("call ", At + 1))
     EXPECT_EQ(Info.ReaderIR.compare(At, 26, "call double @llvm.fma.f64("), 0)
         << Info.ReaderIR.substr(At, 60);
-  // The loader computes the logarithm; the reader reads it.
+  // The loader computes the logarithm; the reader reads it, and two tests
+  // of the base as booleans.
   EXPECT_NE(Info.LoaderIR.find("store double"), std::string::npos);
-  EXPECT_EQ(Info.BytesPerPixel, 32u);
+  EXPECT_EQ(Info.BytesPerPixel, 26u);
 }
 
 /// The shipped shaders with the host's exact products and with the split

@@ -9,6 +9,7 @@
 //===----------------------------------------------------------------------===//
 
 #include "Transforms/CacheLayout.h"
+#include "Analysis/CachingAnalysis.h"
 #include "PassTestUtil.h"
 
 #include "llvm/IR/DerivedTypes.h"
@@ -93,9 +94,9 @@ TEST_F(CacheLayoutTest, BooleanTakesOneByte) {
   EXPECT_EQ(L.Planes[0].ElemBytes, 1u);
   EXPECT_EQ(L.bytesPerPixel(), 1u);
   EXPECT_EQ(L.Planes[0].Values[0], inst("A"));
-  EXPECT_TRUE(CacheLayout::storageType(inst("A")->getType())->isIntegerTy(8));
+  EXPECT_TRUE(cacheStorageType(inst("A")->getType())->isIntegerTy(8));
   Type *D = Type::getDoubleTy(*Ctx);
-  EXPECT_EQ(CacheLayout::storageType(D), D);
+  EXPECT_EQ(cacheStorageType(D), D);
 }
 
 TEST_F(CacheLayoutTest, DifferentSizesNeverShare) {

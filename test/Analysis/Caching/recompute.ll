@@ -28,6 +28,42 @@ entry:
   ret { double, double, double } %c2
 }
 
+; Step 5 counts bytes, not values: two comparisons of the varying %d (Phong
+; pow's base tested for > 0 and == 1) stay cached as two one-byte booleans,
+; 2 bytes instead of the 8 of %d.
+; CHECK-LABEL: Caching for function 'two_comparisons':
+; CHECK-NEXT: reader channels: r
+; CHECK-NEXT: entry:
+; CHECK-NEXT: static %d = fmul double %x, %x
+; CHECK-NEXT: cache %gt = fcmp ogt double %d, 0.000000e+00
+; CHECK-NEXT: cache %one = fcmp oeq double %d, 1.000000e+00
+define double @two_comparisons(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x) {
+entry:
+  %d = fmul double %x, %x
+  %gt = fcmp ogt double %d, 0.0
+  %one = fcmp oeq double %d, 1.0
+  %a = select i1 %gt, double %p, double 0.0
+  %b = select i1 %one, double 1.0, double %a
+  ret double %b
+}
+
+; ... and a single value larger than its operand gives up its slot for it:
+; the reader selects between the constants on the cached byte of %c.
+; CHECK-LABEL: Caching for function 'select_on_a_boolean':
+; CHECK-NEXT: reader channels: r
+; CHECK-NEXT: entry:
+; CHECK-NEXT: static %y = fmul double %x, %x
+; CHECK-NEXT: cache %c = fcmp olt double %y, 5.000000e-01
+; CHECK-NEXT: dynamic R %s = select i1 %c, double 2.000000e+00, double 3.000000e+00  ; recomputed: recomputed from a cached operand
+define double @select_on_a_boolean(double "shaderjit.dependent" %p, double "shaderjit.pixel" %x) {
+entry:
+  %y = fmul double %x, %x
+  %c = fcmp olt double %y, 0.5
+  %s = select i1 %c, double 2.0, double 3.0
+  %r = fmul double %s, %p
+  ret double %r
+}
+
 ; %c is two operations on %a and %b, which the reader loads anyway.
 ; CHECK-LABEL: Caching for function 'from_cached_operands':
 ; CHECK-NEXT: reader channels: r
