@@ -17,7 +17,8 @@
 ///     once (warm-up), check the reader against the original (exact: memcmp
 ///     of the float colour planes, at the moved and at the loaded value;
 ///     fast: the max abs error against the exact original), then time the
-///     three kernels interleaved for N runs and keep median, min and max.
+///     three kernels interleaved for N rounds (more where N rounds take
+///     less than MinRowSeconds) and keep median, min and max.
 ///  4. Specialization latency for one Phong parameter: cold (fresh engine,
 ///     no disk), warm (second Engine::specialize, from memory), disk (a new
 ///     engine reading entries a first engine wrote to a temporary folder).
@@ -462,6 +463,12 @@ const char *modeKey(int Mode) {
   return Mode == ReassociateMode ? "reassociate" : ModeNames[Mode];
 }
 
+/// The least time the rounds of one table row take: where Runs rounds are
+/// quicker (small images), rounds go on, up to MaxRoundsPerRun * Runs, so
+/// that a pause of the shared machine cannot take the median.
+constexpr double MinRowSeconds = 0.2;
+constexpr int MaxRoundsPerRun = 10;
+
 /// Times and checks one (shader, parameter, mode) on a span.
 Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
               const PixelSpan &Span, const ObjectGeometry &Geometry, int Runs,
@@ -496,7 +503,10 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   // the original.
   TrafficFloor Floor(Info, Cache, Span);
   std::vector<double> TOrig, TLoad, TRead, TFloor;
-  for (int R = 0; R < Runs; ++R) {
+  Stopwatch Rounds;
+  for (int R = 0; R < Runs || (Rounds.seconds() < MinRowSeconds &&
+                               R < MaxRoundsPerRun * Runs);
+       ++R) {
     Stopwatch T0;
     Spec.runLoader(Span, U0, Cache, ReadOut);
     TLoad.push_back(T0.milliseconds());
@@ -1175,8 +1185,11 @@ std::string markdown(const Json &Results) {
     << M["load_average_end"].get<std::string>() << " at the end), shaderjit "
     << Results["version"].get<std::string>() << ". Times in milliseconds: "
     << "median (min–max) of " << Results["runs"].get<int>()
-    << " runs after a warm-up; the ratio is user shader / cache reader "
-       "(medians of the same run).\n\n";
+    << " runs after a warm-up, or more in the shader tables where those "
+       "took under "
+    << fmt("%.1f", MinRowSeconds) << " s (up to " << MaxRoundsPerRun
+    << " times as many; `runs` of each row in results.json); the ratio is "
+       "user shader / cache reader (medians of the same run).\n\n";
   const Json &BW = Results["bandwidth"];
   O << "Copy bandwidth (memcpy of a 256 MiB buffer, 2 x 256 MiB read + write "
        "bytes per copy, median of "

@@ -134,7 +134,11 @@ int main(int Argc, char **Argv) {
       Bench->add_option("--height", B.Height, "With --width")->check(ImageSide);
   BenchW->needs(BenchH);
   BenchH->needs(BenchW);
-  Bench->add_option("--runs", B.Runs, "Timed runs per kernel (median)")
+  Bench
+      ->add_option("--runs", B.Runs,
+                   "Timed runs per kernel (median); the main tables add "
+                   "rounds, up to ten times as many, where these take "
+                   "under 0.2 s")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   Bench->add_option("--out", B.OutDir, "Where to write the results")
