@@ -11,7 +11,9 @@
 ///     again after each resolution; the floors use the best median.
 ///  2. Compile every specialization with a fresh Engine whose disk cache is
 ///     off (cold compiles), in exact and in fast mode, keeping the phase
-///     timings; the front end's timings come from Shader::timings().
+///     timings; in exact mode ColdSamples times, each in an engine of its
+///     own, reporting the sample of median total; the front end's timings
+///     come from Shader::timings().
 ///  3. For each resolution (the paper's 320x243 and 1920x1080): gather the
 ///     floor's span; per parameter and mode, run original, loader and reader
 ///     once (warm-up), check the reader against the original (exact: memcmp
@@ -53,6 +55,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -462,6 +465,10 @@ constexpr int ReassociateMode = 2;
 const char *modeKey(int Mode) {
   return Mode == ReassociateMode ? "reassociate" : ModeNames[Mode];
 }
+
+/// Cold compiles of each exact specialization, each in an engine of its
+/// own; the latency tables report the median.
+constexpr int ColdSamples = 3;
 
 /// The least time the rounds of one table row take: where Runs rounds are
 /// quicker (small images), rounds go on, up to MaxRoundsPerRun * Runs, so
@@ -1148,8 +1155,8 @@ Json evaluateTargets(const Json &Results) {
                          "<= 16 ns", V, fmt("%.1f", V) + " ns", V <= 16.0));
     }
   Latency("cold_ms", "cold", ColdTargetMs);
-  // Every parameter's cold compile (the specialization block: one engine,
-  // no disk, each key compiled once), exact mode.
+  // Every parameter's cold compile (the specialization block: the median of
+  // ColdSamples engines, no disk), exact mode.
   for (const Json &Sp : Results["specialization"]) {
     double Goal =
         Sp["shader"] == "texture" ? ColdTextureTargetMs : ColdTargetMs;
@@ -1424,7 +1431,11 @@ std::string markdown(const Json &Results) {
   O << "\n";
 
   O << "## Specialization latency by phase (ms)\n\n"
-    << "Cold compiles with the disk cache off. Front end (once per shader, "
+    << "Cold compiles with the disk cache off; in exact mode the sample of "
+       "median total of "
+    << ColdSamples
+    << " cold compiles, each in an engine of its own (all of them in "
+       "`total_ms_samples` in results.json). Front end (once per shader, "
        "`Shader::timings()`): ";
   bool First = true;
   for (const Json &Sp : Results["specialization"]) {
@@ -1603,7 +1614,10 @@ int runBench(const BenchOptions &O) {
   };
   MeasureBandwidth("start");
 
-  // Cold compiles: one engine without a disk cache, each key compiled once.
+  // Cold compiles: one engine without a disk cache, each key compiled once;
+  // in exact mode ColdSamples - 1 more engines each compile every key again
+  // (after the original, as in the first), so that one pause of the shared
+  // machine cannot decide a parameter's latency.
   printf("compiling %zu + %zu specializations, exact and fast...\n",
          Shaders[0].Program->params().size(),
          Shaders[1].Program->params().size());
@@ -1633,19 +1647,44 @@ int runBench(const BenchOptions &O) {
       BS.Original[Mode] = *Orig;
       SpecializeOptions SO;
       SO.Kernel = Config;
-      for (size_t K = 0; K < BS.Program->params().size(); ++K) {
-        Stopwatch T0;
-        auto Spec =
-            E.specialize(*BS.Program, {BS.Program->params()[K].Name}, SO);
-        double Total = T0.milliseconds();
-        if (!Spec)
-          return fail(Spec.diagnostics());
-        BS.Specs[Mode].push_back(*Spec);
-        const SpecializeTimings &T = (*Spec)->info().Timings;
+      const std::vector<ParamInfo> &Params = BS.Program->params();
+      // Per parameter, each sample's (total, phases).
+      std::vector<std::vector<std::pair<double, SpecializeTimings>>> Samples(
+          Params.size());
+      int NumSamples = Mode == 0 ? ColdSamples : 1;
+      for (int Sample = 0; Sample < NumSamples; ++Sample) {
+        std::unique_ptr<Engine> Again;
+        if (Sample > 0) {
+          Again = std::make_unique<Engine>(NoDisk);
+          if (auto O = Again->original(*BS.Program, Config); !O)
+            return fail(O.diagnostics());
+        }
+        Engine &Into = Sample > 0 ? *Again : E;
+        for (size_t K = 0; K < Params.size(); ++K) {
+          Stopwatch T0;
+          auto Spec = Into.specialize(*BS.Program, {Params[K].Name}, SO);
+          double Total = T0.milliseconds();
+          if (!Spec)
+            return fail(Spec.diagnostics());
+          if (Sample == 0)
+            BS.Specs[Mode].push_back(*Spec);
+          Samples[K].push_back({Total, (*Spec)->info().Timings});
+        }
+      }
+      for (size_t K = 0; K < Params.size(); ++K) {
+        auto &S = Samples[K];
+        std::sort(S.begin(), S.end(), [](const auto &A, const auto &B) {
+          return A.first < B.first;
+        });
+        const auto &[Total, T] = S[S.size() / 2];
+        Json All = Json::array();
+        for (const auto &X : S)
+          All.push_back(X.first);
         Rows[K][modeKey(Mode)] = {{"analysis_ms", T.Analysis * 1e3},
                                   {"optimize_ms", T.Optimize * 1e3},
                                   {"link_ms", T.Link * 1e3},
-                                  {"total_ms", Total}};
+                                  {"total_ms", Total},
+                                  {"total_ms_samples", std::move(All)}};
       }
     }
     Sp["params"] = std::move(Rows);
