@@ -47,12 +47,13 @@ struct KernelConfig {
   /// (docs/runtime.md).
   unsigned VectorBits = 0;
   /// How many vector iterations the kernels' loops interleave: 0 for the
-  /// kernel builder's choice (in originals and readers whose pixel work is
-  /// a long chain of arithmetic, such as an inlined pow, 4 in the pixel
-  /// loop and 2 in the lane loops of strips; LLVM's own elsewhere), 1 for
-  /// LLVM's own choice everywhere, or 2 to 8 for that
-  /// count in every vectorized loop; other values are refused. Exact
-  /// either way (docs/runtime.md).
+  /// kernel builder's choice (where the pixel work is a long chain of
+  /// arithmetic, such as an inlined pow: 4 in an original's pixel loop, 4
+  /// or 2 in a reader's by its length, 2 in a loader's, 2 in the lane loops
+  /// of strips but a loader's; LLVM's own elsewhere), 1 for LLVM's own
+  /// choice everywhere, or 2 to 8 for that count in every vectorized loop;
+  /// other values are refused. Exact either way (docs/runtime.md,
+  /// "Interleaving").
   unsigned Interleave = 0;
 };
 
