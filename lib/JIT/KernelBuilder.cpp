@@ -165,12 +165,13 @@ unsigned countArithmetic(const Loop &L) {
 /// window holds, so one vector iteration hardly overlaps the next;
 /// interleaved iterations give it independent work, and LLVM itself
 /// interleaves only small loops. Each copy of the body costs compile time
-/// too, so the count falls where a kernel is compiled more often than it
-/// runs long: an original is compiled once per shader, a loader and a
-/// reader on every cold specialization (where a reader with a long body,
-/// such as Phong's light readers, would outgrow the compile budget at
-/// four), and a loader runs once per selection. A lane loop runs at most
-/// 64 pixels, two iterations of four 8-lane vectors, so it takes two.
+/// too. An original, compiled once per shader, takes four. A loader and a
+/// reader are compiled on every cold specialization, side by side: a
+/// reader takes four only while its body is short (four copies of Phong's
+/// light readers outgrew the 50 ms budget for one parameter), a loader,
+/// which runs once per selection, two. A lane loop runs at most 64 pixels,
+/// two iterations of four 8-lane vectors, so it takes two, and none in a
+/// loader.
 unsigned chooseInterleave(KernelKind Kind, bool LaneLoop, unsigned Arithmetic) {
   if (Arithmetic < HeavyLoopArithmetic)
     return 1;
