@@ -39,6 +39,7 @@
 #include "llvm/IR/IRBuilder.h"
 #include "llvm/IR/IntrinsicInst.h"
 #include "llvm/IR/Module.h"
+#include "llvm/Support/ErrorHandling.h"
 #include "llvm/Transforms/Utils/BasicBlockUtils.h"
 #include "llvm/Transforms/Utils/Cloning.h"
 
@@ -185,7 +186,7 @@ unsigned chooseInterleave(KernelKind Kind, bool LaneLoop, unsigned Arithmetic) {
   case KernelKind::Loader:
     return 2;
   }
-  return 1;
+  llvm_unreachable("unknown kernel kind");
 }
 
 namespace {

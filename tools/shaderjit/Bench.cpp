@@ -444,9 +444,10 @@ std::vector<Variant> variants() {
   Interleave.Key = "interleave";
   Interleave.Section = "Interleaving";
   Interleave.Intro =
-      "The default, four vector iterations interleaved in the pixel loops "
-      "and two in the lane loops of strips of originals and readers with a "
-      "long chain of arithmetic per pixel, "
+      "The default, the kernel builder's interleave counts for loops with a "
+      "long chain of arithmetic per pixel (four in the pixel loops of "
+      "originals, four or two in those of readers by the body's length, two "
+      "in those of loaders and in the lane loops of originals and readers), "
       "against LLVM's own choice everywhere (KernelConfig::Interleave 1). "
       "Kernels with little arithmetic compile the same both ways: their "
       "rows show how much two timings of one kernel differ.";
@@ -1656,8 +1657,9 @@ int runBench(const BenchOptions &O) {
         std::unique_ptr<Engine> Again;
         if (Sample > 0) {
           Again = std::make_unique<Engine>(NoDisk);
-          if (auto O = Again->original(*BS.Program, Config); !O)
-            return fail(O.diagnostics());
+          if (auto AgainOriginal = Again->original(*BS.Program, Config);
+              !AgainOriginal)
+            return fail(AgainOriginal.diagnostics());
         }
         Engine &Into = Sample > 0 ? *Again : E;
         for (size_t K = 0; K < Params.size(); ++K) {
