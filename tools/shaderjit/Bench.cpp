@@ -471,12 +471,6 @@ const char *modeKey(int Mode) {
 /// own; the latency tables report the median.
 constexpr int ColdSamples = 3;
 
-/// The least time the rounds of one table row take: where Runs rounds are
-/// quicker (small images), rounds go on, up to MaxRoundsPerRun * Runs, so
-/// that a pause of the shared machine cannot take the median.
-constexpr double MinRowSeconds = 0.2;
-constexpr int MaxRoundsPerRun = 10;
-
 /// Times and checks one (shader, parameter, mode) on a span.
 Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
               const PixelSpan &Span, const ObjectGeometry &Geometry, int Runs,

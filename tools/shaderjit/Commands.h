@@ -58,6 +58,12 @@ struct VerifyOptions {
 };
 int runVerify(const VerifyOptions &O);
 
+/// The least time the rounds of one shader-table row take: where Runs
+/// rounds are quicker (small images), rounds go on, up to MaxRoundsPerRun *
+/// Runs, so that a pause of the shared machine cannot take the median.
+constexpr double MinRowSeconds = 0.2;
+constexpr int MaxRoundsPerRun = 10;
+
 struct BenchOptions {
   int Width = 0, Height = 0; ///< 0: the paper's 320x243, then 1920x1080
   int Runs = 11;

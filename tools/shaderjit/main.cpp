@@ -137,8 +137,10 @@ int main(int Argc, char **Argv) {
   Bench
       ->add_option("--runs", B.Runs,
                    "Timed runs per kernel (median); the main tables add "
-                   "rounds, up to ten times as many, where these take "
-                   "under 0.2 s")
+                   "rounds, up to " +
+                       std::to_string(MaxRoundsPerRun) +
+                       " times as many, where these take under " +
+                       std::to_string(int(MinRowSeconds * 1000)) + " ms")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   Bench->add_option("--out", B.OutDir, "Where to write the results")
