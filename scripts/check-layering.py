@@ -34,6 +34,7 @@ LAYERS = {
 BESIDE = [("Render", c) for c in ("Frontend", "Analysis", "Transforms", "JIT")]
 OWNERS = {
     "Diagnostic.h": "Support", "InputFile.h": "Support", "Timing.h": "Support",
+    "Plane.h": "Support",
     "GBuffer.h": "Render", "Image.h": "Render", "Scene.h": "Render",
     "Shader.h": "Frontend",
     "Engine.h": "Runtime", "Check.h": "Runtime", "Texture.h": "Runtime",

@@ -60,8 +60,8 @@ struct KernelConfig {
 
 /// Colour planes of a span, float or double per KernelConfig::DoubleOutput.
 struct ColourPlanes {
-  std::vector<double> R, G, B;   ///< DoubleOutput
-  std::vector<float> Rf, Gf, Bf; ///< float output
+  Plane<double> R, G, B;   ///< DoubleOutput
+  Plane<float> Rf, Gf, Bf; ///< float output
   /// The loader run that wrote these planes (Specialization::runLoader);
   /// 0 for planes no loader wrote.
   uint64_t LoaderRun = 0;
@@ -157,7 +157,7 @@ struct CacheBuffer {
   size_t Pixels = 0;
   /// The loader run that filled it; 0 before any.
   uint64_t LoaderRun = 0;
-  std::vector<std::vector<uint8_t>> Planes;
+  std::vector<Plane<uint8_t>> Planes;
   std::vector<void *> Pointers;
 };
 

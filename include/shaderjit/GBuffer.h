@@ -22,6 +22,8 @@
 #ifndef SHADERJIT_GBUFFER_H
 #define SHADERJIT_GBUFFER_H
 
+#include "shaderjit/Plane.h"
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -59,12 +61,12 @@ struct GBuffer {
   int Width = 0;
   int Height = 0;
   /// Width * Height entries each, row-major.
-  std::vector<uint32_t> ObjectId;
-  std::vector<float> Depth;
-  std::vector<float> NormalX, NormalY, NormalZ;
+  Plane<uint32_t> ObjectId;
+  Plane<float> Depth;
+  Plane<float> NormalX, NormalY, NormalZ;
   /// Surface coordinates and their derivatives along a pixel step in I
   /// (x) and J (y); 0 where a shape has none.
-  std::vector<float> S, T, DsDx, DsDy, DtDx, DtDy;
+  Plane<float> S, T, DsDx, DsDy, DtDx, DtDy;
   std::vector<ObjectGeometry> Objects;
 
   size_t pixelCount() const { return size_t(Width) * size_t(Height); }
@@ -74,11 +76,11 @@ struct GBuffer {
 /// One object's pixels compacted into contiguous structure-of-arrays spans:
 /// the layout the pixel kernels loop over.
 struct PixelSpan {
-  std::vector<int32_t> I, J;
-  std::vector<float> Depth, NormalX, NormalY, NormalZ;
-  std::vector<float> S, T, DsDx, DsDy, DtDx, DtDy;
+  Plane<int32_t> I, J;
+  Plane<float> Depth, NormalX, NormalY, NormalZ;
+  Plane<float> S, T, DsDx, DsDy, DtDx, DtDy;
   /// Index of each pixel in the full image (J * Width + I).
-  std::vector<uint32_t> PixelIndex;
+  Plane<uint32_t> PixelIndex;
 
   size_t size() const { return I.size(); }
 };

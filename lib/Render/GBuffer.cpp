@@ -107,7 +107,7 @@ void GBuffer::resize(int W, int H) {
   NormalX.assign(N, 0.0f);
   NormalY.assign(N, 0.0f);
   NormalZ.assign(N, 0.0f);
-  for (std::vector<float> *Plane : {&S, &T, &DsDx, &DsDy, &DtDx, &DtDy})
+  for (Plane<float> *Plane : {&S, &T, &DsDx, &DsDy, &DtDx, &DtDy})
     Plane->assign(N, 0.0f);
 }
 
@@ -119,10 +119,10 @@ PixelSpan gatherPixels(const GBuffer &G, uint32_t Id) {
     return S;
   // Surface coordinates are optional in a G-buffer (an imported EXR may
   // have none): missing planes read as 0.
-  const std::vector<float> *Surface[] = {&G.S,    &G.T,    &G.DsDx,
-                                         &G.DsDy, &G.DtDx, &G.DtDy};
-  std::vector<float> *SpanSurface[] = {&S.S,    &S.T,    &S.DsDx,
-                                       &S.DsDy, &S.DtDx, &S.DtDy};
+  const Plane<float> *Surface[] = {&G.S,    &G.T,    &G.DsDx,
+                                   &G.DsDy, &G.DtDx, &G.DtDy};
+  Plane<float> *SpanSurface[] = {&S.S,    &S.T,    &S.DsDx,
+                                 &S.DsDy, &S.DtDx, &S.DtDy};
   size_t Count = std::count(G.ObjectId.begin(), G.ObjectId.begin() + N, Id);
   S.I.reserve(Count);
   S.J.reserve(Count);
@@ -131,7 +131,7 @@ PixelSpan gatherPixels(const GBuffer &G, uint32_t Id) {
   S.NormalY.reserve(Count);
   S.NormalZ.reserve(Count);
   S.PixelIndex.reserve(Count);
-  for (std::vector<float> *Plane : SpanSurface)
+  for (Plane<float> *Plane : SpanSurface)
     Plane->reserve(Count);
   for (size_t P = 0; P < N; ++P) {
     if (G.ObjectId[P] != Id)
@@ -144,9 +144,8 @@ PixelSpan gatherPixels(const GBuffer &G, uint32_t Id) {
     S.NormalZ.push_back(G.NormalZ[P]);
     S.PixelIndex.push_back(uint32_t(P));
     for (size_t K = 0; K < std::size(Surface); ++K)
-      SpanSurface[K]->push_back(Surface[K]->size() == G.pixelCount()
-                                    ? (*Surface[K])[P]
-                                    : 0.0f);
+      SpanSurface[K]->push_back(
+          Surface[K]->size() == G.pixelCount() ? (*Surface[K])[P] : 0.0f);
   }
   return S;
 }

@@ -51,10 +51,10 @@ constexpr int GBufferVersion = 1;
 const char *const SurfaceChannels[6] = {"st.s", "st.t", "dsdx",
                                         "dsdy", "dtdx", "dtdy"};
 
-std::array<std::vector<float> *, 6> surfacePlanes(GBuffer &G) {
+std::array<Plane<float> *, 6> surfacePlanes(GBuffer &G) {
   return {&G.S, &G.T, &G.DsDx, &G.DsDy, &G.DtDx, &G.DtDy};
 }
-std::array<const std::vector<float> *, 6> surfacePlanes(const GBuffer &G) {
+std::array<const Plane<float> *, 6> surfacePlanes(const GBuffer &G) {
   return {&G.S, &G.T, &G.DsDx, &G.DsDy, &G.DtDx, &G.DtDy};
 }
 
@@ -468,8 +468,7 @@ Result<GBuffer> readOurs(const std::string &Path, OIIO::ImageInput &In,
     return D;
 
   G.resize(Spec.width, Spec.height);
-  std::vector<float> *Planes[4] = {&G.Depth, &G.NormalX, &G.NormalY,
-                                   &G.NormalZ};
+  Plane<float> *Planes[4] = {&G.Depth, &G.NormalX, &G.NormalY, &G.NormalZ};
   for (int K = 0; K < 4; ++K)
     if (!readChannel(In, Channels[K], OIIO::TypeDesc::FLOAT, Planes[K]->data()))
       return Diagnostic::error(Path, std::string("channel '") + Names[K] +
@@ -674,7 +673,7 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
   if (!readChannel(In, DepthCh, OIIO::TypeDesc::FLOAT, Depth.data()))
     return Diagnostic::error(Path, "channel '" + Spec.channelnames[DepthCh] +
                                        "': " + oiioError(In.geterror()));
-  std::vector<float> *Planes[3] = {&G.NormalX, &G.NormalY, &G.NormalZ};
+  Plane<float> *Planes[3] = {&G.NormalX, &G.NormalY, &G.NormalZ};
   for (int C = 0; C < 3; ++C)
     if (!readChannel(In, NormalCh[C], OIIO::TypeDesc::FLOAT, Planes[C]->data()))
       return Diagnostic::error(Path, "channel '" +
@@ -731,7 +730,7 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
       G.ObjectId[Px] = NoObject;
       G.Depth[Px] = 0;
       G.NormalX[Px] = G.NormalY[Px] = G.NormalZ[Px] = 0;
-      for (std::vector<float> *Plane : Surface)
+      for (Plane<float> *Plane : Surface)
         (*Plane)[Px] = 0;
       continue;
     }
@@ -739,7 +738,7 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
       // t = 1 - v; the derivatives of t, if any, are ours already.
       G.T[Px] = 1 - G.T[Px];
     }
-    for (std::vector<float> *Plane : Surface)
+    for (Plane<float> *Plane : Surface)
       if (!std::isfinite((*Plane)[Px]))
         (*Plane)[Px] = 0;
     MaxId = std::max(MaxId, G.ObjectId[Px]);

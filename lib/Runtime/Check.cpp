@@ -28,8 +28,8 @@ template <typename Float, typename Int> double ulpDistance(Float A, Float B) {
 }
 
 template <typename Float, typename Int>
-void compareChannels(const std::vector<Float> *Want[3],
-                     const std::vector<Float> *Got[3], PlaneDifference &D) {
+void compareChannels(const Plane<Float> *Want[3], const Plane<Float> *Got[3],
+                     PlaneDifference &D) {
   size_t N = Want[0]->size();
   D.Pixels = N;
   for (size_t K = 0; K < N; ++K) {
@@ -88,12 +88,12 @@ PlaneDifference comparePlanes(const ColourPlanes &Want,
     return D;
   }
   if (Double) {
-    const std::vector<double> *W[3] = {&Want.R, &Want.G, &Want.B};
-    const std::vector<double> *G[3] = {&Got.R, &Got.G, &Got.B};
+    const Plane<double> *W[3] = {&Want.R, &Want.G, &Want.B};
+    const Plane<double> *G[3] = {&Got.R, &Got.G, &Got.B};
     compareChannels<double, int64_t>(W, G, D);
   } else {
-    const std::vector<float> *W[3] = {&Want.Rf, &Want.Gf, &Want.Bf};
-    const std::vector<float> *G[3] = {&Got.Rf, &Got.Gf, &Got.Bf};
+    const Plane<float> *W[3] = {&Want.Rf, &Want.Gf, &Want.Bf};
+    const Plane<float> *G[3] = {&Got.Rf, &Got.Gf, &Got.Bf};
     compareChannels<float, int32_t>(W, G, D);
   }
   return D;

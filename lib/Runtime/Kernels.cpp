@@ -119,8 +119,8 @@ KernelArgs makeKernelArgs(const PixelSpan &Span,
   A.NormalX = Span.NormalX.data();
   A.NormalY = Span.NormalY.data();
   A.NormalZ = Span.NormalZ.data();
-  auto Surface = [&](const std::vector<float> &Plane) {
-    return Plane.size() == Span.size() ? Plane.data() : zeroPlane(Span.size());
+  auto Surface = [&](const Plane<float> &P) {
+    return P.size() == Span.size() ? P.data() : zeroPlane(Span.size());
   };
   A.S = Surface(Span.S);
   A.T = Surface(Span.T);

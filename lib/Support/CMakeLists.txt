@@ -3,4 +3,5 @@
 # analysis-manager helper that every compiler component shares.
 shaderjit_component(shaderjitSupport
   Diagnostic.cpp
-  InputFile.cpp)
+  InputFile.cpp
+  Plane.cpp)

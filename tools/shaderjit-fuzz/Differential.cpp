@@ -144,16 +144,15 @@ Result<std::vector<std::string>> writeFixtureImages(const std::string &Folder) {
 
 void fillSurfaceCoordinates(GBuffer &G) {
   size_t N = G.pixelCount();
-  std::vector<float> *Planes[] = {&G.S,    &G.T,    &G.DsDx,
-                                  &G.DsDy, &G.DtDx, &G.DtDy};
+  Plane<float> *Planes[] = {&G.S, &G.T, &G.DsDx, &G.DsDy, &G.DtDx, &G.DtDy};
   bool Given = false;
-  for (std::vector<float> *P : Planes)
+  for (Plane<float> *P : Planes)
     if (P->size() == N)
       for (size_t K = 0; K < N && !Given; ++K)
         Given = G.ObjectId[K] != NoObject && (*P)[K] != 0.0f;
   if (Given)
     return;
-  for (std::vector<float> *P : Planes)
+  for (Plane<float> *P : Planes)
     P->assign(N, 0.0f);
   double W = std::max(G.Width, 1), H = std::max(G.Height, 1);
   for (size_t K = 0; K < N; ++K) {

@@ -7,8 +7,9 @@
 /// shades the floor's pixels too, with the largest Phong object's values):
 ///
 ///  1. Measure the machine's copy bandwidth (memcpy of a 256 MiB buffer, on
-///     one thread and on every hardware thread at once; read + write bytes),
-///     again after each resolution; the floors use the best median.
+///     one thread and on every hardware thread at once; read + write bytes;
+///     the buffers on large pages, as the kernels' planes), again after
+///     each resolution; the floors use the best median.
 ///  2. Compile every specialization with a fresh Engine whose disk cache is
 ///     off (cold compiles), in exact and in fast mode, keeping the phase
 ///     timings; in exact mode ColdSamples times, each in an engine of its
@@ -191,7 +192,8 @@ Bandwidth measureBandwidth(std::string When, size_t Bytes, int Reps) {
   B.When = std::move(When);
   B.Bytes = Bytes;
   B.Threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::vector<char>> Src(B.Threads), Dst(B.Threads);
+  // Planes, as the kernels' buffers are, so that both get the same pages.
+  std::vector<Plane<char>> Src(B.Threads), Dst(B.Threads);
   for (unsigned T = 0; T < B.Threads; ++T) {
     // Fault every page in before timing.
     Src[T].assign(Bytes, 1);
@@ -326,11 +328,11 @@ public:
     // Every per-pixel input is a four-byte plane (the kernels read zeros
     // for a plane the span leaves empty); the reader reads
     // ReaderInputBytes / 4 of them.
-    const std::vector<float> *Floats[] = {
+    const Plane<float> *Floats[] = {
         &Span.Depth, &Span.NormalX, &Span.NormalY, &Span.NormalZ, &Span.S,
         &Span.T,     &Span.DsDx,    &Span.DsDy,    &Span.DtDx,    &Span.DtDy};
     std::vector<const void *> Inputs = {Span.I.data(), Span.J.data()};
-    for (const std::vector<float> *F : Floats) {
+    for (const Plane<float> *F : Floats) {
       if (F->size() < Pixels && Zeros.empty())
         Zeros.assign(Pixels, 0.0f);
       Inputs.push_back(F->size() < Pixels ? Zeros.data() : F->data());
@@ -341,7 +343,7 @@ public:
       ElemBytes.push_back(4);
     }
     Planes.resize(Info.readerChannelCount());
-    for (std::vector<float> &O : Planes) {
+    for (Plane<float> &O : Planes) {
       O.assign(Pixels, 0.5f);
       Outs.push_back(O.data());
     }
@@ -368,9 +370,9 @@ private:
   size_t Pixels;
   std::vector<const uint8_t *> Reads;
   std::vector<unsigned> ElemBytes;
-  std::vector<std::vector<float>> Planes;
+  std::vector<Plane<float>> Planes;
   std::vector<float *> Outs;
-  std::vector<float> Zeros;
+  Plane<float> Zeros;
 };
 
 /// The slider position the reader shades at: three quarters along the
@@ -1193,8 +1195,9 @@ std::string markdown(const Json &Results) {
     << " times as many; `runs` of each row in results.json); the ratio is "
        "user shader / cache reader (medians of the same run).\n\n";
   const Json &BW = Results["bandwidth"];
-  O << "Copy bandwidth (memcpy of a 256 MiB buffer, 2 x 256 MiB read + write "
-       "bytes per copy, median of "
+  O << "Copy bandwidth (memcpy of a 256 MiB buffer, on large pages as the "
+       "kernels' planes are, 2 x 256 MiB read + write bytes per copy, median "
+       "of "
     << BW["batches"][0]["one_thread_s"]["runs"].get<size_t>()
     << " copies; GB/s on one thread / on " << BW["threads"].get<unsigned>()
     << " threads each copying its own buffer):";
@@ -1923,7 +1926,8 @@ int runBench(const BenchOptions &O) {
       {"buffer_bytes", BandwidthBytes},
       {"threads", Bandwidths.front().Threads},
       {"method",
-       "memcpy of a 256 MiB buffer into another, counted as 2 x 256 MiB "
+       "memcpy of a 256 MiB buffer into another (both planes on large "
+       "pages, as the kernels' are), counted as 2 x 256 MiB "
        "(read + write) per copy; median of the copies of a batch after a "
        "warm-up copy; on one thread, and on every hardware thread at once "
        "(each copying a 256 MiB buffer of its own); a batch before and "

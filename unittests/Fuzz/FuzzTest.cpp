@@ -221,7 +221,7 @@ TEST(FixtureTest, SurfaceCoordinatesAndImages) {
   GBuffer G = F.G;
   G.S.assign(G.pixelCount(), 0.25f);
   fillSurfaceCoordinates(G);
-  EXPECT_EQ(G.S, std::vector<float>(G.pixelCount(), 0.25f));
+  EXPECT_EQ(G.S, Plane<float>(G.pixelCount(), 0.25f));
 
   ASSERT_EQ(F.ImageHandles.size(), NumFixtureImages);
   ASSERT_EQ(fixtureImageNames().size(), NumFixtureImages);

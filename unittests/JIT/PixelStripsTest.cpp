@@ -300,7 +300,7 @@ PixelSpan prefix(const PixelSpan &Span, size_t N) {
   Take(P.I, Span.I);
   Take(P.J, Span.J);
   Take(P.PixelIndex, Span.PixelIndex);
-  for (std::vector<float> PixelSpan::*Plane :
+  for (Plane<float> PixelSpan::*Plane :
        {&PixelSpan::Depth, &PixelSpan::NormalX, &PixelSpan::NormalY,
         &PixelSpan::NormalZ, &PixelSpan::S, &PixelSpan::T, &PixelSpan::DsDx,
         &PixelSpan::DsDy, &PixelSpan::DtDx, &PixelSpan::DtDy})

@@ -5,6 +5,7 @@ shaderjit_unittest(RenderTests
   ImageIOTest.cpp
   MeshImportTest.cpp
   SurfaceCoordsTest.cpp
-  InputFileTest.cpp)
+  InputFileTest.cpp
+  PlaneTest.cpp)
 # The image tests write foreign EXRs with OpenImageIO directly.
 target_link_libraries(RenderTests PRIVATE shaderjitRender shaderjit_oiio)

@@ -93,7 +93,7 @@ TEST(GBufferTest, ResizeClears) {
   EXPECT_EQ(G.NormalZ.size(), 6u);
   G.ObjectId[4] = 7;
   G.resize(2, 2);
-  EXPECT_EQ(G.ObjectId, std::vector<uint32_t>(4, NoObject));
+  EXPECT_EQ(G.ObjectId, Plane<uint32_t>(4, NoObject));
 }
 
 TEST(GBufferTest, GatherPixelsInScanOrder) {
@@ -108,7 +108,7 @@ TEST(GBufferTest, GatherPixelsInScanOrder) {
   }
   PixelSpan S = gatherPixels(G, 2);
   ASSERT_EQ(S.size(), 4u);
-  std::vector<uint32_t> Expected = {0, 3, 6, 9};
+  Plane<uint32_t> Expected = {0, 3, 6, 9};
   EXPECT_EQ(S.PixelIndex, Expected);
   for (size_t K = 0; K < S.size(); ++K) {
     uint32_t P = S.PixelIndex[K];

@@ -491,7 +491,7 @@ TEST(GeometricRendererTest, EmptySceneRendersBackground) {
   S.Objects.clear();
   Result<GBuffer> G = renderGBuffer(S);
   ASSERT_TRUE(bool(G)) << G.message();
-  EXPECT_EQ(G->ObjectId, std::vector<uint32_t>(48, NoObject));
+  EXPECT_EQ(G->ObjectId, Plane<uint32_t>(48, NoObject));
   EXPECT_TRUE(G->Objects.empty());
 }
 

@@ -35,10 +35,10 @@ double srgbDecode(double E) {
   return E <= 0.04045 ? E / 12.92 : std::pow((E + 0.055) / 1.055, 2.4);
 }
 
-template <typename T>
-bool bitEqual(const std::vector<T> &A, const std::vector<T> &B) {
+template <typename Vector> bool bitEqual(const Vector &A, const Vector &B) {
   return A.size() == B.size() &&
-         std::memcmp(A.data(), B.data(), A.size() * sizeof(T)) == 0;
+         std::memcmp(A.data(), B.data(),
+                     A.size() * sizeof(typename Vector::value_type)) == 0;
 }
 
 Image testImage() {
@@ -224,7 +224,7 @@ TEST(ImageIOTest, GBufferChannelLayout) {
       Depth = C;
   }
   ASSERT_GE(Z, 0);
-  std::vector<float> ZPlane(G.pixelCount()), DPlane(G.pixelCount());
+  Plane<float> ZPlane(G.pixelCount()), DPlane(G.pixelCount());
   ASSERT_TRUE(
       In->read_image(0, 0, Z, Z + 1, OIIO::TypeDesc::FLOAT, ZPlane.data()));
   ASSERT_TRUE(In->read_image(0, 0, Depth, Depth + 1, OIIO::TypeDesc::FLOAT,
@@ -247,7 +247,7 @@ TEST(ImageIOTest, GBufferChannelLayout) {
 /// Writes a float EXR with the given channels (planes in the same order).
 void writeExr(const std::string &Path, int W, int H,
               const std::vector<std::string> &Names,
-              const std::vector<const std::vector<float> *> &Planes,
+              const std::vector<const Plane<float> *> &Planes,
               const std::vector<std::pair<std::string, Mat4>> &Matrices) {
   OIIO::ImageSpec Spec(W, H, int(Names.size()), OIIO::TypeDesc::FLOAT);
   Spec.channelnames = Names;
@@ -354,7 +354,7 @@ TEST(ImageIOTest, ImportsForeignPasses) {
   const int W = 48, H = 36;
   GBuffer G = renderedGBuffer(W, H);
   size_t N = G.pixelCount();
-  std::vector<float> Z(N), Id(N), Junk(N, 0.5f);
+  Plane<float> Z(N), Id(N), Junk(N, 0.5f);
   for (size_t P = 0; P < N; ++P) {
     Z[P] = G.ObjectId[P] ? float(1.0 / G.Depth[P]) : 1e10f;
     Id[P] = float(G.ObjectId[P]);
@@ -388,7 +388,7 @@ TEST(ImageIOTest, ImportWithoutIdsMakesOneObject) {
   Result<GBuffer> G = renderGBuffer(S, 32, 24);
   ASSERT_TRUE(bool(G));
   size_t N = G->pixelCount();
-  std::vector<float> Z(N);
+  Plane<float> Z(N);
   for (size_t P = 0; P < N; ++P)
     Z[P] = float(1.0 / G->Depth[P]);
   std::string Path = T.file("noid.exr");
@@ -398,7 +398,7 @@ TEST(ImageIOTest, ImportWithoutIdsMakesOneObject) {
   Result<GBuffer> R = readGBuffer(Path);
   ASSERT_TRUE(bool(R)) << R.message();
   EXPECT_EQ(R->Objects.size(), 1u);
-  EXPECT_EQ(R->ObjectId, std::vector<uint32_t>(N, 1u));
+  EXPECT_EQ(R->ObjectId, Plane<uint32_t>(N, 1u));
 }
 
 TEST(ImageIOTest, ImportOfOurFileWithoutItsHeader) {
@@ -450,7 +450,7 @@ TEST(ImageIOTest, ImportsForeignSurfaceCoordinates) {
   const int W = 32, H = 24;
   GBuffer G = renderedGBuffer(W, H);
   size_t N = G.pixelCount();
-  std::vector<float> Z(N), V(N);
+  Plane<float> Z(N), V(N);
   for (size_t P = 0; P < N; ++P) {
     Z[P] = G.ObjectId[P] ? float(1.0 / G.Depth[P]) : 1e10f;
     V[P] = 1 - G.T[P]; // a v that grows upwards
@@ -493,16 +493,16 @@ TEST(ImageIOTest, ImportsForeignSurfaceCoordinates) {
   R = readGBuffer(Path);
   ASSERT_TRUE(bool(R)) << R.message();
   expectST(*R, true);
-  EXPECT_EQ(R->DsDy, std::vector<float>(N, 0.0f)) << "absent: 0";
+  EXPECT_EQ(R->DsDy, Plane<float>(N, 0.0f)) << "absent: 0";
   // Without UVs: every surface plane is 0.
   Path = T.file("nouv.exr");
   writeExr(Path, W, H, {"Z", "N.X", "N.Y", "N.Z"},
            {&Z, &G.NormalX, &G.NormalY, &G.NormalZ}, Attrs);
   R = readGBuffer(Path);
   ASSERT_TRUE(bool(R)) << R.message();
-  for (const std::vector<float> *Plane :
+  for (const Plane<float> *Surface :
        {&R->S, &R->T, &R->DsDx, &R->DsDy, &R->DtDx, &R->DtDy})
-    EXPECT_EQ(*Plane, std::vector<float>(N, 0.0f));
+    EXPECT_EQ(*Surface, Plane<float>(N, 0.0f));
 }
 
 /// Our G-buffer file rewritten with only the channels Keep allows.
@@ -558,8 +558,8 @@ TEST(ImageIOTest, OurFilesWithoutSurfaceCoordinates) {
   Result<GBuffer> R = readGBuffer(Old);
   ASSERT_TRUE(bool(R)) << R.message();
   EXPECT_TRUE(bitEqual(R->Depth, G.Depth));
-  EXPECT_EQ(R->S, std::vector<float>(G.pixelCount(), 0.0f));
-  EXPECT_EQ(R->DtDy, std::vector<float>(G.pixelCount(), 0.0f));
+  EXPECT_EQ(R->S, Plane<float>(G.pixelCount(), 0.0f));
+  EXPECT_EQ(R->DtDy, Plane<float>(G.pixelCount(), 0.0f));
   // Some of them but not all: an error naming the missing one.
   std::string Partial = T.file("partial.exr");
   rewriteWithChannels(Path, Partial,
@@ -573,7 +573,7 @@ TEST(ImageIOTest, OurFilesWithoutSurfaceCoordinates) {
 
 TEST(ImageIOTest, ForeignWithoutCameraNamesTheAttributes) {
   TempDir T;
-  std::vector<float> P(4, 1.0f);
+  Plane<float> P(4, 1.0f);
   std::string Path = T.file("nocam.exr");
   writeExr(Path, 2, 2, {"Z", "N.X", "N.Y", "N.Z"}, {&P, &P, &P, &P}, {});
   Result<GBuffer> R = readGBuffer(Path);
@@ -604,7 +604,7 @@ TEST(ImageIOTest, ForeignWithoutCameraNamesTheAttributes) {
 
 TEST(ImageIOTest, ForeignWithoutPassesNamesThem) {
   TempDir T;
-  std::vector<float> P(4, 1.0f);
+  Plane<float> P(4, 1.0f);
   std::string Path = T.file("rgb.exr");
   writeExr(Path, 2, 2, {"R", "G", "B"}, {&P, &P, &P}, {});
   Result<GBuffer> R = readGBuffer(Path);

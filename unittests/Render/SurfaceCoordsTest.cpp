@@ -317,9 +317,9 @@ TEST(SurfaceCoordsTest, MeshUVsInterpolate) {
   // Without UVs, every surface plane is 0.
   S.Objects[0].Mesh.UVs.clear();
   G = render(S);
-  for (const std::vector<float> *Plane :
+  for (const Plane<float> *Surface :
        {&G.S, &G.T, &G.DsDx, &G.DsDy, &G.DtDx, &G.DtDy})
-    EXPECT_EQ(*Plane, std::vector<float>(G.pixelCount(), 0.0f));
+    EXPECT_EQ(*Surface, Plane<float>(G.pixelCount(), 0.0f));
 }
 
 TEST(SurfaceCoordsTest, TheDefaultScenesTorus) {

@@ -180,13 +180,13 @@ void Nans(int i, int j, Vec eye_position, Vec surface_normal, Flt depth,
     ASSERT_TRUE((*Orig)->run(Span, makeUniforms(G->Objects[0], {0.25}), Out));
     for (size_t I = 0; I < Span.size(); ++I) {
       if (Double) {
-        for (const std::vector<double> *C : {&Out.R, &Out.G, &Out.B}) {
+        for (const Plane<double> *C : {&Out.R, &Out.G, &Out.B}) {
           uint64_t Bits;
           std::memcpy(&Bits, &(*C)[I], 8);
           ASSERT_EQ(Bits, 0x7ff8000000000000u) << "pixel " << I;
         }
       } else {
-        for (const std::vector<float> *C : {&Out.Rf, &Out.Gf, &Out.Bf}) {
+        for (const Plane<float> *C : {&Out.Rf, &Out.Gf, &Out.Bf}) {
           uint32_t Bits;
           std::memcpy(&Bits, &(*C)[I], 4);
           ASSERT_EQ(Bits, 0x7fc00000u) << "pixel " << I;
