@@ -2,6 +2,7 @@
 
 #include "shaderjit/Plane.h"
 
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <sys/mman.h>
@@ -11,6 +12,8 @@ namespace shaderjit {
 void *allocateLargePlane(size_t Bytes) {
   // aligned_alloc wants a multiple of the alignment; the rounding is under
   // one large page.
+  if (Bytes > SIZE_MAX - LargePageBytes)
+    throw std::bad_alloc();
   size_t Rounded =
       (Bytes + LargePageBytes - 1) / LargePageBytes * LargePageBytes;
   void *P = std::aligned_alloc(LargePageBytes, Rounded);
