@@ -863,21 +863,33 @@ Result<Json> benchRoutines(Engine &E, const PixelSpan &Span,
     Row["routine"] = R.Name;
     Row["call"] = R.Expr;
     Row["s"] = R.S;
+    // Exact and fast take turns, as the shader tables' kernels do, with as
+    // many rounds: a kernel of a millisecond or two (the baseline `none`)
+    // otherwise rests on a few samples of a noisy machine.
+    std::shared_ptr<const OriginalKernel> Kernels[2];
+    ColourPlanes Out[2];
+    std::vector<double> T[2];
     for (int Mode = 0; Mode < 2; ++Mode) {
       KernelConfig Config;
       Config.Fast = Mode == 1;
       auto K = E.original(**S, Config);
       if (!K)
         return K.diagnostics();
-      ColourPlanes Out;
-      (*K)->run(Span, U, Out);
-      std::vector<double> T;
-      for (int Run = 0; Run < Runs; ++Run) {
+      Kernels[Mode] = *K;
+      Kernels[Mode]->run(Span, U, Out[Mode]);
+    }
+    Stopwatch Rounds;
+    for (int Round = 0; Round < Runs || (Rounds.seconds() < MinRowSeconds &&
+                                         Round < MaxRoundsPerRun * Runs);
+         ++Round)
+      for (int K = 0; K < 2; ++K) {
+        int Mode = (Round + K) % 2;
         Stopwatch T0;
-        (*K)->run(Span, U, Out);
-        T.push_back(T0.milliseconds());
+        Kernels[Mode]->run(Span, U, Out[Mode]);
+        T[Mode].push_back(T0.milliseconds());
       }
-      Stats St = summarize(T);
+    for (int Mode = 0; Mode < 2; ++Mode) {
+      Stats St = summarize(T[Mode]);
       if (R.Name == std::string("none"))
         NoneMs[Mode] = St.Median;
       Json &M = Row[ModeNames[Mode]];
@@ -1412,9 +1424,12 @@ std::string markdown(const Json &Results) {
   O << "\n## Library routines, full screen\n\n"
     << "A shader per routine that calls it once per pixel of the full "
        "screen, on an argument made from the pixel's world position p and a "
-       "slider s; the original kernel, median of "
-    << Results["runs"].get<int>()
-    << " runs. ns/call is per call per hardware thread ("
+       "slider s; the original kernel, exact and fast taking turns, median "
+       "of at least "
+    << Results["runs"].get<int>() << " runs each (more where those took under "
+    << fmt("%.1f", MinRowSeconds) << " s, up to " << MaxRoundsPerRun
+    << " times as many; `runs` in results.json). ns/call is per call per "
+       "hardware thread ("
     << RT["threads"].get<unsigned>()
     << "), beyond the shader `none` that makes the argument and calls "
        "nothing.\n\n"
