@@ -50,11 +50,10 @@ struct KernelConfig {
   /// kernel builder's choice (where the pixel work is a long chain of
   /// arithmetic, such as an inlined pow: in the pixel loop 4 in an
   /// original, 4 or 2 in a reader by its length, 2 in a loader; 2 in the
-  /// lane loops of strips of originals and readers; LLVM's own
-  /// elsewhere), 1 for LLVM's own
-  /// choice everywhere, or 2 to 8 for that count in every vectorized loop;
-  /// other values are refused. Exact either way (docs/runtime.md,
-  /// "Interleaving").
+  /// lane loops of strips of originals and readers; LLVM's own elsewhere),
+  /// 1 for LLVM's own choice everywhere, or 2 to 8 for that count in every
+  /// vectorized loop; other values are refused. Exact either way
+  /// (docs/runtime.md, "Interleaving").
   unsigned Interleave = 0;
 };
 

@@ -1,13 +1,12 @@
-//===- shaderjit/Plane.h - Per-pixel planes on large pages -------*- C++
-//-*-===//
+//===- shaderjit/Plane.h - Per-pixel planes on large pages ------*- C++ -*-===//
 ///
 /// \file
-/// The storage of every per-pixel plane the kernels stream (pixel spans,
-/// cache planes, colour planes): a std::vector whose large allocations are
-/// aligned to 2 MiB and offered to the kernel as transparent huge pages
-/// before they are first touched. A reader streams several such planes at
-/// once; on 4 KiB pages each stream crosses a page every 4096 bytes, which
-/// costs TLB misses and restarts the hardware prefetchers
+/// The storage of every per-pixel plane (G-buffers, the pixel spans
+/// gathered from them, cache planes, colour planes): a std::vector whose
+/// large allocations are aligned to 2 MiB and offered to the kernel as
+/// transparent huge pages before they are first touched. A reader streams
+/// several such planes at once; on 4 KiB pages each stream crosses a page every
+/// 4096 bytes, which costs TLB misses and restarts the hardware prefetchers
 /// (docs/runtime.md, "Large pages"). Where the system offers no huge
 /// pages, the planes are ordinary memory.
 ///

@@ -107,8 +107,8 @@ void GBuffer::resize(int W, int H) {
   NormalX.assign(N, 0.0f);
   NormalY.assign(N, 0.0f);
   NormalZ.assign(N, 0.0f);
-  for (Plane<float> *Plane : {&S, &T, &DsDx, &DsDy, &DtDx, &DtDy})
-    Plane->assign(N, 0.0f);
+  for (Plane<float> *P : {&S, &T, &DsDx, &DsDy, &DtDx, &DtDy})
+    P->assign(N, 0.0f);
 }
 
 PixelSpan gatherPixels(const GBuffer &G, uint32_t Id) {
@@ -131,8 +131,8 @@ PixelSpan gatherPixels(const GBuffer &G, uint32_t Id) {
   S.NormalY.reserve(Count);
   S.NormalZ.reserve(Count);
   S.PixelIndex.reserve(Count);
-  for (Plane<float> *Plane : SpanSurface)
-    Plane->reserve(Count);
+  for (Plane<float> *P : SpanSurface)
+    P->reserve(Count);
   for (size_t P = 0; P < N; ++P) {
     if (G.ObjectId[P] != Id)
       continue;

@@ -730,17 +730,17 @@ Result<GBuffer> importForeign(const std::string &Path, OIIO::ImageInput &In,
       G.ObjectId[Px] = NoObject;
       G.Depth[Px] = 0;
       G.NormalX[Px] = G.NormalY[Px] = G.NormalZ[Px] = 0;
-      for (Plane<float> *Plane : Surface)
-        (*Plane)[Px] = 0;
+      for (Plane<float> *P : Surface)
+        (*P)[Px] = 0;
       continue;
     }
     if (UpwardV) {
       // t = 1 - v; the derivatives of t, if any, are ours already.
       G.T[Px] = 1 - G.T[Px];
     }
-    for (Plane<float> *Plane : Surface)
-      if (!std::isfinite((*Plane)[Px]))
-        (*Plane)[Px] = 0;
+    for (Plane<float> *P : Surface)
+      if (!std::isfinite((*P)[Px]))
+        (*P)[Px] = 0;
     MaxId = std::max(MaxId, G.ObjectId[Px]);
     G.Depth[Px] = float(Dp);
     // Unit, facing the eye (assumed world-space, as renderers write them).

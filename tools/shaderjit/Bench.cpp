@@ -469,6 +469,14 @@ const char *modeKey(int Mode) {
   return Mode == ReassociateMode ? "reassociate" : ModeNames[Mode];
 }
 
+/// Whether a timed row runs round Round: the first Runs always, more, up to
+/// MaxRoundsPerRun * Runs, while the rounds since Start took under
+/// MinRowSeconds.
+bool moreRounds(int Round, int Runs, const Stopwatch &Start) {
+  return Round < Runs ||
+         (Start.seconds() < MinRowSeconds && Round < MaxRoundsPerRun * Runs);
+}
+
 /// Cold compiles of each exact specialization, each in an engine of its
 /// own; the latency tables report the median.
 constexpr int ColdSamples = 3;
@@ -508,9 +516,7 @@ Json benchRow(const BenchShader &BS, size_t ParamIndex, int Mode,
   TrafficFloor Floor(Info, Cache, Span);
   std::vector<double> TOrig, TLoad, TRead, TFloor;
   Stopwatch Rounds;
-  for (int R = 0; R < Runs || (Rounds.seconds() < MinRowSeconds &&
-                               R < MaxRoundsPerRun * Runs);
-       ++R) {
+  for (int R = 0; moreRounds(R, Runs, Rounds); ++R) {
     Stopwatch T0;
     Spec.runLoader(Span, U0, Cache, ReadOut);
     TLoad.push_back(T0.milliseconds());
@@ -879,9 +885,7 @@ Result<Json> benchRoutines(Engine &E, const PixelSpan &Span,
       Kernels[Mode]->run(Span, U, Out[Mode]);
     }
     Stopwatch Rounds;
-    for (int Round = 0; Round < Runs || (Rounds.seconds() < MinRowSeconds &&
-                                         Round < MaxRoundsPerRun * Runs);
-         ++Round)
+    for (int Round = 0; moreRounds(Round, Runs, Rounds); ++Round)
       for (int K = 0; K < 2; ++K) {
         int Mode = (Round + K) % 2;
         Stopwatch T0;

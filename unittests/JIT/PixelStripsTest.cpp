@@ -235,9 +235,9 @@ TEST(PixelStripsTest, LoopsWithLongArithmeticInterleave) {
   EXPECT_EQ(interleaveCounts(**Light, Default), std::vector<unsigned>{1});
   EXPECT_EQ(interleaveCounts(**Light, Three), std::vector<unsigned>{3});
 
-  // Texture: the strip loop is not innermost; its lane loops take
-  // 2u where they compute noise, LLVM's choice in the
-  // others, and a count asked for in all.
+  // Texture: the strip loop is not innermost; its lane loops take two
+  // where they compute noise, LLVM's choice in the others, and a count
+  // asked for in all.
   std::vector<unsigned> Lanes = interleaveCounts(*Texture, Default),
                         Asked = interleaveCounts(*Texture, Three);
   ASSERT_GE(Lanes.size(), 4u);
@@ -300,11 +300,11 @@ PixelSpan prefix(const PixelSpan &Span, size_t N) {
   Take(P.I, Span.I);
   Take(P.J, Span.J);
   Take(P.PixelIndex, Span.PixelIndex);
-  for (Plane<float> PixelSpan::*Plane :
+  for (Plane<float> PixelSpan::*Member :
        {&PixelSpan::Depth, &PixelSpan::NormalX, &PixelSpan::NormalY,
         &PixelSpan::NormalZ, &PixelSpan::S, &PixelSpan::T, &PixelSpan::DsDx,
         &PixelSpan::DsDy, &PixelSpan::DtDx, &PixelSpan::DtDy})
-    Take(P.*Plane, Span.*Plane);
+    Take(P.*Member, Span.*Member);
   return P;
 }
 
